@@ -21,6 +21,13 @@ foreach(area rc tuner noise quality energy)
   endif()
 endforeach()
 
+# Switch models (ideal, rc, rc with mismatch) and their factory.
+add_library(sehdr_switches STATIC
+  switches/switch_factory.cpp
+)
+target_include_directories(sehdr_switches PUBLIC ${CMAKE_SOURCE_DIR}/models)
+target_link_libraries(sehdr_switches PUBLIC sehdr_rc opencv_core)
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/sc/fpga_registers.cmake)
 
 # SystemC modules: thin, they own timing, events, ports and tracing.
@@ -56,7 +63,7 @@ add_library(sehdr_app STATIC
   app/spice_command.cpp
   app/interrupts.cpp
 )
-target_link_libraries(sehdr_app PUBLIC sehdr_sc sehdr_rc sehdr_noise opencv_imgcodecs nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(sehdr_app PUBLIC sehdr_sc sehdr_rc sehdr_switches sehdr_noise opencv_imgcodecs nlohmann_json::nlohmann_json TBB::tbb)
 target_link_libraries(sehdr_app PUBLIC sehdr_quality opencv_photo)  # sehdr compare
 target_compile_definitions(sehdr_app PRIVATE SEHDR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SEHDR_VERSION="${PROJECT_VERSION}")

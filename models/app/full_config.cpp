@@ -84,7 +84,7 @@ void validate_all(const FullConfig& c)
     check_resource_limits(c);
     tuner::validate_tuner(c.tuner);
     noise::validate_noise(c.noise);
-    if (c.core.switches.model == "rc")
+    if (c.core.switches.model == switches::Kind::rc)
         // T_adj >= T_max has no pulse, so no pulse can overlap the next one.
         rc::validate_rc(c.rc, c.core.pixel.c_a_f, c.core.switches.pulse_width_s,
                         c.core.sequencer.t_adj_s < c.core.sequencer.t_max_s ? c.core.sequencer.t_adj_s : 0.0);

@@ -1,12 +1,10 @@
 #include "app/sehdr_system.hpp"
 
-#include "app/rc_solver.hpp"
-
 #include "kernels/closed_form.hpp"
 #include "noise/noise_model.hpp"
 #include "rc/charge_injection.hpp"
 #include "rc/mismatch_redistributor.hpp"
-#include "rc/rc_redistributor.hpp"
+#include "switches/switch_factory.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -82,23 +80,16 @@ sehdr_system::sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg,
         // Finite switches, their mismatch and charge injection (docs/models/switch_network_rc.md).
         // The C_a plane is rc::make_c_a_plane of mismatch.c_a_sigma_rel / mismatch.rc_seed, the
         // same deterministic plane the noise model hands to the array for its weighted mean.
-        const int w = cfg.core.array.width, h = cfg.core.array.height;
+        // Everything on the Va nodes lives on the pixel architecture's node grid.
+        const int w = chip.array.architecture().node_width(), h = chip.array.architecture().node_height();
         const bool c_a_mismatch = cfg.core.effects.mismatch_enabled && cfg.rc.mismatch.c_a_sigma_rel > 0;
         cv::Mat_<double> c_a_plane;
         if (c_a_mismatch)
             c_a_plane = rc::make_c_a_plane(w, h, cfg.core.pixel.c_a_f, cfg.rc.mismatch.c_a_sigma_rel,
                                            cfg.rc.mismatch.seed);
-        if (cfg.core.switches.model == "rc" && cfg.core.effects.mismatch_enabled) {
-            auto rc = std::make_shared<rc::MismatchedRcRedistributor>(
-                c_a_mismatch ? c_a_plane : cv::Mat_<double>(h, w, cfg.core.pixel.c_a_f),
-                rc::make_conductances(w, h, cfg.rc.r_on_ohm, cfg.rc.mismatch.r_on_sigma_rel,
-                                      cfg.rc.mismatch.seed),
-                cfg.rc.mismatch_tolerance_v);
-            chip.switches.set_rc_solver(rc_solver(rc, cfg.core.pixel.va_floor_v));
-        } else if (cfg.core.switches.model == "rc") {
-            auto rc = std::make_shared<rc::RcRedistributor>(w, h, cfg.rc.r_on_ohm, cfg.core.pixel.c_a_f);
-            chip.switches.set_rc_solver(rc_solver(rc, cfg.core.pixel.va_floor_v));
-        }
+        switches::NodeGrid grid{w, h, cfg.core.pixel.c_a_f, c_a_plane, cfg.core.pixel.va_floor_v};
+        chip.switches.set_model(
+            switches::make_switch_model(cfg.core.switches.model, grid, cfg.rc, cfg.core.effects.mismatch_enabled));
         const auto& ci = cfg.rc.charge_injection;
         if (ci.enabled) {
             const rc::ChargeInjectionParams p{ci.q_per_switch_c, ci.sigma_c, ci.seed};
@@ -108,14 +99,15 @@ sehdr_system::sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg,
     }
     if (cfg.core.effects.noise_enabled || cfg.core.effects.mismatch_enabled) {
         // Noise and mismatch (models/noise); C_a mismatch shares the rc area's keys and plane.
+        const auto& arch = chip.array.architecture();
         cv::Mat_<double> c_a;
         if (cfg.core.effects.mismatch_enabled && cfg.rc.mismatch.c_a_sigma_rel > 0)
-            c_a = rc::make_c_a_plane(cfg.core.array.width, cfg.core.array.height, cfg.core.pixel.c_a_f,
+            c_a = rc::make_c_a_plane(arch.node_width(), arch.node_height(), cfg.core.pixel.c_a_f,
                                      cfg.rc.mismatch.c_a_sigma_rel, cfg.rc.mismatch.seed);
-        auto nm = std::make_shared<noise::NoiseModel>(cfg.core, cfg.noise, c_a);
+        auto nm = std::make_shared<noise::NoiseModel>(cfg.core, cfg.noise, c_a, arch.node_width(), arch.node_height());
         chip.effects_for_frame = [nm](std::int64_t frame) { return nm->frame(frame); };
     }
-    chip.rc_transient_samples = cfg.core.switches.model == "rc" ? cfg.core.output.vcd_rc_samples : 0;
+    chip.rc_transient_samples = chip.switches.finite() ? cfg.core.output.vcd_rc_samples : 0;
     if (cfg.core.output.vcd_samples_per_frame > 0)
         chip.vcd_sample_period_s = cfg.core.sequencer.t_max_s / cfg.core.output.vcd_samples_per_frame;
 }

@@ -355,7 +355,7 @@ int run_spice_command(const SpiceArgs& args)
         double c_a_max = 0;
         cv::minMaxLoc(m.c_a, nullptr, &c_a_max);
         nlohmann::json sw_json;
-        const bool rc_model = wcfg.core.switches.model == "rc";
+        const bool rc_model = wcfg.core.switches.model == switches::Kind::rc;
         double r_on = wcfg.rc.r_on_ohm;
         if (rc_model && wcfg.core.effects.mismatch_enabled) {
             const auto g = rc::make_conductances(win.w, win.h, wcfg.rc.r_on_ohm, wcfg.rc.mismatch.r_on_sigma_rel,
@@ -378,7 +378,7 @@ int run_spice_command(const SpiceArgs& args)
             const int n = std::max(win.w, win.h);
             const double lam = n > 1 ? 4.0 * std::pow(std::sin(M_PI / (2.0 * n)), 2) : 1.0;
             const double tau_slow = r_on * c_a_max / lam;
-            sw_json = {{"model", wcfg.core.switches.model},
+            sw_json = {{"model", switches::name(wcfg.core.switches.model)},
                        {"r_on_ohm", r_on},
                        {"slowest_mode_tau_s", tau_slow},
                        {"residual_after_pulse", std::exp(-pulse_s / tau_slow)}};

@@ -295,6 +295,25 @@ Param& Registry::add_choice(const std::string& key, std::string* target, std::st
     return add(std::move(p));
 }
 
+Param& Registry::add_choice_fn(const std::string& key, std::string def, std::vector<std::string> choices,
+                               std::function<void(const std::string&)> store, std::function<std::string()> show)
+{
+    auto p = std::make_unique<Param>(key, Param::Kind::choice);
+    Param* raw = p.get();
+    p->default_ = def;
+    p->choices_ = std::move(choices);
+    p->parse_ = [raw, store](const std::string& text, const std::string& origin) {
+        const std::string t = trim(text);
+        const auto& c = raw->choices();
+        if (std::find(c.begin(), c.end(), t) == c.end())
+            throw ConfigError(fmt::format("{}: {}: unknown value '{}' (expected one of: {})",
+                                          origin, raw->key(), text, raw->range_text()));
+        store(t);
+    };
+    p->show_ = std::move(show);
+    return add(std::move(p));
+}
+
 Param& Registry::add_node(const std::string& key,
                           std::function<void(const YAML::Node&, const std::string&)> take,
                           std::function<std::string()> show)

@@ -14,6 +14,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -95,6 +96,32 @@ public:
     Param& add_text(const std::string& key, std::string* target, std::string def);
     Param& add_choice(const std::string& key, std::string* target, std::string def,
                       std::vector<std::string> choices);
+    // A choice stored through `store` and shown by `show` (add_enum's base).
+    Param& add_choice_fn(const std::string& key, std::string def, std::vector<std::string> choices,
+                         std::function<void(const std::string&)> store, std::function<std::string()> show);
+    // An enum bound through its name table, the same table its factory uses.
+    template <class E>
+    Param& add_enum(const std::string& key, E* target, E def, const std::vector<std::pair<E, std::string>>& names)
+    {
+        std::vector<std::string> choices;
+        std::string def_name;
+        for (const auto& [e, n] : names) {
+            choices.push_back(n);
+            if (e == def) def_name = n;
+        }
+        *target = def;
+        return add_choice_fn(
+            key, def_name, choices,
+            [target, names](const std::string& t) {
+                for (const auto& [e, n] : names)
+                    if (n == t) *target = e;
+            },
+            [target, names] {
+                for (const auto& [e, n] : names)
+                    if (e == *target) return n;
+                return std::string("?");
+            });
+    }
     // A whole YAML subtree (lists, maps) handed to `take` for its owner to
     // validate; `show` renders the current value for the echo.
     Param& add_node(const std::string& key,

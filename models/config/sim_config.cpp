@@ -87,7 +87,7 @@ void register_core_params(Registry& r, CoreConfig& c)
     r.add_real("adc.v_sat", &c.adc.v_sat_v, 0.0).unit("V").range(-1, 5)
         .describe("Vpx mapped to the top code (top code = saturated)");
 
-    r.add_choice("switches.model", &c.switches.model, "ideal", {"ideal", "rc"})
+    r.add_enum("switches.model", &c.switches.model, switches::Kind::ideal, switches::kind_names())
         .describe("Va interconnect: ideal (instant weighted mean) or rc (finite R_on, exact DCT)");
     r.add_real("switches.pulse_width", &c.switches.pulse_width_s, 1e-6).unit("s").range(0, 1).open_below()
         .describe("width of each GL_EN pulse");
@@ -151,7 +151,7 @@ void validate_core(const CoreConfig& c)
     if (!(p.vpx_floor_v < p.v_reset_v))
         throw ConfigError(fmt::format("pixel.vpx_floor = {} V must be below pixel.v_reset = {} V",
                                       p.vpx_floor_v, p.v_reset_v));
-    const double vth = p.v_mid_v + c.buffers.offset_v;
+    const double vth = uniform_threshold_v(c);
     if (!(vth - 0.5 * c.buffers.hysteresis_v > p.va_floor_v && vth + 0.5 * c.buffers.hysteresis_v < p.v_reset_v))
         throw ConfigError(fmt::format(
             "buffers.offset = {} V / buffers.hysteresis = {} V put the buffer thresholds outside the Va range ({} .. {} V)",

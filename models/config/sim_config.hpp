@@ -4,7 +4,9 @@
 #pragma once
 
 #include "config/param_registry.hpp"
+#include "kernels/derived_params.hpp"
 #include "kernels/pixel_model.hpp"
+#include "switches/switch_kind.hpp"
 
 #include <cstdint>
 #include <string>
@@ -34,7 +36,7 @@ struct AdcConfig {
 };
 
 struct SwitchConfig {
-    std::string model;    // ideal | rc
+    switches::Kind model;  // ideal | rc (switches::kind_names)
     double pulse_width_s;
 };
 
@@ -104,8 +106,23 @@ inline kernels::ElectricalParams electrical_params(const CoreConfig& c)
     return e;
 }
 
-// Threshold of every buffer before per-pixel offsets: Vmid + systematic offset.
+// Threshold of every buffer before per-pixel offsets: Vmid + systematic offset
+// (the one formula; derive() and every other user call it).
 inline double uniform_threshold_v(const CoreConfig& c) { return c.pixel.v_mid_v + c.buffers.offset_v; }
+
+// The derived parameters of the chip, built once from the configuration.
+inline kernels::DerivedParams derive(const CoreConfig& c)
+{
+    kernels::DerivedParams d;
+    d.electrical = electrical_params(c);
+    d.vth_uniform_v = uniform_threshold_v(c);
+    d.k_a_uniform = 1.0 / (c.pixel.m * c.pixel.c_a_f);
+    d.inv_c_px = 1.0 / c.pixel.c_px_f;
+    d.adc.bits = c.adc.bits;
+    d.adc.v_dark_v = c.adc.v_dark_v;
+    d.adc.v_sat_v = c.adc.v_sat_v;
+    return d;
+}
 
 // Rows are read out one after the other: the readout time of one frame (s).
 inline double readout_time_s(const CoreConfig& c) { return c.sequencer.t_row_s * c.array.height; }

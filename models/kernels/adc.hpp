@@ -1,18 +1,11 @@
 // Column ADC transfer (docs/design.md §1, §3, §7): Vpx -> code.
 #pragma once
 
+#include "kernels/adc_params.hpp"
+
 #include <opencv2/core.hpp>
 
 namespace sehdr::kernels {
-
-struct AdcParams {
-    int bits = 8;
-    double v_dark_v = 1.5;  // voltage mapped to code 0 (no light: Vpx stays at Vrst)
-    double v_sat_v = 0.0;   // voltage mapped to the top code (= saturated)
-
-    int top_code() const { return (1 << bits) - 1; }
-    double lsb_v() const { return (v_dark_v - v_sat_v) / top_code(); }
-};
 
 // Mid-tread quantiser: code = clamp(round((v_dark - V) / LSB), 0, top).  Any
 // Vpx at or below v_sat + LSB/2 reads as the top code, which the tuner counts

@@ -56,6 +56,7 @@ Partial pass_rows(ArrayPlanes& P, const PassSpec& S, int r0, int r1)
     const Thresholds th_uniform = make_thresholds(S.v_mid_v, S.hysteresis_v);
     const int W = P.width();
     const auto& segs = S.segments;
+    const AdvanceContext ctx{S.window_end_s, S.va_floor_v, S.force_on};
     for (int y = r0; y < r1; ++y) {
         const double* ip = P.i_px_a[y];
         const double* kp = kCa ? P.k_a[y] : nullptr;
@@ -71,50 +72,12 @@ Partial pass_rows(ArrayPlanes& P, const PassSpec& S, int r0, int r1)
             const Thresholds th =
                 kVth ? Thresholds{vthp[x] - half_h, vthp[x] + half_h} : th_uniform;
             const double a = ip[x] * (kCa ? kp[x] : S.k_a_uniform);
-            double v = S.load_va ? vap[x] : S.v_start_v;
-            bool on = onp[x] != 0;
-            if (S.jump_at_start) on = decide_after_jump(on, v, th);
-            double q = qp[x];
-            double tint = kTint ? tp[x] : 0.0;
-            for (const Segment& s : segs) {
-                const double dt = s.t1_s - s.t0_s;
-                const double win = std::clamp(S.window_end_s - s.t0_s, 0.0, dt);
-                if (s.kind == Segment::Kind::frozen) {
-                    const double ton = (on || S.force_on) ? win : 0.0;
-                    q += s.gain * ton;
-                    if (kTint) tint += ton;
-                    on = decide_after_jump(on, v, th);
-                    continue;
-                }
-                if (s.kind == Segment::Kind::transient) {
-                    const double v1 = S.va_end ? (*S.va_end)(y, x) : v;
-                    const SegmentStep st = step_transient(on, v, v1, dt, win, th);
-                    const double ton = S.force_on ? win : st.on_time_s;
-                    q += s.gain * ton;
-                    if (kTint) tint += ton;
-                    on = st.on_after;
-                    v = v1;
-                    continue;
-                }
-                double slew;
-                if (s.kind == Segment::Kind::settled) {
-                    slew = s.slew_common_v_per_s;  // own offset, common slew
-                } else if (s.kind == Segment::Kind::common) {
-                    if (s.jump) {
-                        v = s.v0_common_v;
-                        on = decide_after_jump(on, v, th);
-                    }
-                    slew = s.slew_common_v_per_s;
-                } else {
-                    slew = s.gain * a;
-                }
-                const SegmentStep st = step_segment(on, v, slew, dt, win, th, S.va_floor_v);
-                const double ton = S.force_on ? win : st.on_time_s;
-                q += s.gain * ton;
-                if (kTint) tint += ton;
-                on = st.on_after;
-                v = st.v_after;
-            }
+            NodeState n{S.load_va ? vap[x] : S.v_start_v, onp[x] != 0, qp[x], kTint ? tp[x] : 0.0};
+            if (S.jump_at_start) n.on = decide_after_jump(n.on, n.v, th);
+            const double* v1 = S.va_end ? &(*S.va_end)(y, x) : nullptr;
+            for (const Segment& s : segs) advance(n, s, a, th, ctx, v1);
+            const double v = n.v, q = n.q, tint = n.tint;
+            const bool on = n.on;
             qp[x] = q;
             if (kTint) tp[x] = tint;
             if (S.store_va) vap[x] = v;
@@ -411,15 +374,22 @@ double mean_slew_a(const ArrayPlanes& P, double k_a_uniform)
 void compute_vpx(const ArrayPlanes& P, double v_reset_v, double c_px_f, double vpx_floor_v,
                  double delay_q_s, cv::Mat_<double>& vpx_v)
 {
-    vpx_v.create(P.height(), P.width());
+    compute_vpx(P.i_px_a, P.q_s, v_reset_v, c_px_f, vpx_floor_v, delay_q_s, vpx_v);
+}
+
+void compute_vpx(const cv::Mat_<double>& I, const cv::Mat_<double>& Q, double v_reset_v, double c_px_f,
+                 double vpx_floor_v, double delay_q_s, cv::Mat_<double>& vpx_v)
+{
+    if (I.size() != Q.size()) throw std::logic_error("compute_vpx: current and on-time planes differ in size");
+    vpx_v.create(I.rows, I.cols);
     const double inv_c = 1.0 / c_px_f;
-    tbb::parallel_for(tbb::blocked_range<int>(0, P.height(), kRowsPerBlock),
+    tbb::parallel_for(tbb::blocked_range<int>(0, I.rows, kRowsPerBlock),
                       [&](const tbb::blocked_range<int>& r) {
                           for (int y = r.begin(); y != r.end(); ++y) {
-                              const double* ip = P.i_px_a[y];
-                              const double* qp = P.q_s[y];
+                              const double* ip = I[y];
+                              const double* qp = Q[y];
                               double* out = vpx_v[y];
-                              for (int x = 0; x < P.width(); ++x)
+                              for (int x = 0; x < I.cols; ++x)
                                   out[x] = std::max(
                                       v_reset_v - ip[x] * (qp[x] + delay_q_s) * inv_c,
                                       vpx_floor_v);

@@ -15,6 +15,7 @@
 // count on-time only up to `window_end_s` = T_max - d and the readout adds d.
 #pragma once
 
+#include "kernels/advance.hpp"
 #include "kernels/pixel_model.hpp"
 
 #include <opencv2/core.hpp>
@@ -42,28 +43,6 @@ struct ArrayPlanes {
     double bytes_per_pixel() const;
 };
 
-// One stretch of time with constant control state and gain.
-struct Segment {
-    enum class Kind : std::uint8_t {
-        separate,  // GL_EN low: each Va follows its own slew gain*a_i
-        common,    // GL_EN high, ideal switches: every Va is one node at v0_common, slew_common
-        frozen,    // inside a finite-RC pulse: buffer state held, Va given by the RC solver
-                   // (kept for completeness; the SystemC wiring uses transient + settled)
-        transient, // finite-RC pulse, while its modes decay: Va goes from its value at t0 to
-                   // PassSpec::va_end (the RC solver's result at t1); the buffer follows the
-                   // straight line between the two (step_transient)
-        settled,   // finite-RC pulse once every mode is below 1e-12 V: each Va keeps its own
-                   // offset (the quasi-static pattern) and slews at slew_common
-    };
-    Kind kind = Kind::separate;
-    double t0_s = 0, t1_s = 0;     // times from the start of integration
-    double gain = 1.0;             // photocurrent multiplier (in-frame illumination)
-    double v0_common_v = 0;        // common: node voltage at t0
-    double slew_common_v_per_s = 0;  // common: gain * sum(C_a,i a_i) / sum(C_a,i)
-    bool jump = false;             // common: Va jumps to v0_common at t0 (a rising edge)
-                                   // frozen: buffers re-decide on the stored Va at t1
-};
-
 struct PassSpec {
     bool load_va = false;          // start from the stored Va plane ...
     double v_start_v = 0;          // ... or from this common voltage
@@ -87,31 +66,6 @@ struct PassResult {
     double mean_va() const { return weighted_va_sum / weight_sum; }
 };
 
-// One pixel over a finite-RC transient of length dt_s: the buffer input is taken
-// as the straight line from v0 to v1 (the Va at the two ends, exact from the RC
-// solver); the hysteresis generalisation of rc::pulse_integration_time_s.  The
-// true on-time lies in [0, window] too, so the error is at most the window.
-inline SegmentStep step_transient(bool on, double v0, double v1, double dt_s, double window_s,
-                                  const Thresholds& th)
-{
-    const double win = std::max(window_s, 0.0);
-    SegmentStep r{0.0, on, v1};
-    if (on) {
-        if (!(v1 < th.fall_v)) {
-            r.on_time_s = win;
-        } else {
-            const double f = v0 > v1 ? std::clamp((v0 - th.fall_v) / (v0 - v1), 0.0, 1.0) : 0.0;
-            r.on_time_s = std::min(f * dt_s, win);
-            r.on_after = false;
-        }
-    } else if (v1 > th.rise_v) {
-        const double f = v1 > v0 ? std::clamp((th.rise_v - v0) / (v1 - v0), 0.0, 1.0) : 0.0;
-        r.on_time_s = std::max(win - f * dt_s, 0.0);
-        r.on_after = true;
-    }
-    return r;
-}
-
 // Runs one pass over all pixels.  Deterministic: pixels are split into
 // fixed row blocks whatever the thread count and the partial sums are added
 // in block order, so the result is bit-identical for any number of threads.
@@ -127,6 +81,10 @@ double mean_slew_a(const ArrayPlanes& planes, double k_a_uniform);
 // Final Vpx = max(Vrst - I_px * (q + gain0 * delay) / C_px, VL_px) into `vpx_v`.
 void compute_vpx(const ArrayPlanes& planes, double v_reset_v, double c_px_f, double vpx_floor_v,
                  double delay_q_s, cv::Mat_<double>& vpx_v);
+// The same from a pixel-grid current and on-time (each pixel's q is its
+// node's, see pixel/pixel_architecture.hpp).
+void compute_vpx(const cv::Mat_<double>& i_px_a, const cv::Mat_<double>& q_s, double v_reset_v, double c_px_f,
+                 double vpx_floor_v, double delay_q_s, cv::Mat_<double>& vpx_v);
 
 // Rows per block of the deterministic split.
 constexpr int kRowsPerBlock = 8;

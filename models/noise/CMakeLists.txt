@@ -1,4 +1,4 @@
-# Noise and mismatch models (plain C++: sc/frame_effects.hpp is header-only)
+# Noise and mismatch models (plain C++: kernels/frame_effects.hpp is header-only)
 # and the EMVA 1288 characterization testbench (`sehdr characterize`).
 file(READ ${CMAKE_SOURCE_DIR}/stimuli/presets/prototype.yaml SEHDR_PROTOTYPE_YAML)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/stimuli/presets/prototype.yaml)

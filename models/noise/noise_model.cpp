@@ -41,12 +41,15 @@ cv::Mat_<double> dark_pattern(int w, int h, const MismatchConfig& m, std::uint64
 
 }  // namespace
 
-NoiseModel::NoiseModel(const config::CoreConfig& core, const NoiseConfig& cfg, cv::Mat_<double> c_a_plane)
+NoiseModel::NoiseModel(const config::CoreConfig& core, const NoiseConfig& cfg, cv::Mat_<double> c_a_plane,
+                       int node_width, int node_height)
     : w_(core.array.width),
       h_(core.array.height),
+      nw_(node_width > 0 ? node_width : core.array.width),
+      nh_(node_height > 0 ? node_height : core.array.height),
       cfg_(cfg),
       v_reset_v_(core.pixel.v_reset_v),
-      vth_uniform_v_(core.pixel.v_mid_v + core.buffers.offset_v),
+      vth_uniform_v_(config::uniform_threshold_v(core)),
       c_px_f_(core.pixel.c_px_f),
       c_a_uniform_f_(core.pixel.c_a_f),
       delay_s_(core.buffers.delay_s),
@@ -63,11 +66,11 @@ NoiseModel::NoiseModel(const config::CoreConfig& core, const NoiseConfig& cfg, c
         }
         if (m.ratio_sigma > 0) {
             const Counter c(m.seed, s_ratio);
-            ratio_ = fill(w_, h_, [&](std::uint64_t i, int, int) { return std::max(1.0 + m.ratio_sigma * c.normal(i), 0.0); });
+            ratio_ = fill(nw_, nh_, [&](std::uint64_t i, int, int) { return std::max(1.0 + m.ratio_sigma * c.normal(i), 0.0); });
         }
         if (m.threshold_sigma_v > 0) {
             const Counter c(m.seed, s_vth);
-            vth_fpn_ = fill(w_, h_, [&](std::uint64_t i, int, int) { return m.threshold_sigma_v * c.normal(i); });
+            vth_fpn_ = fill(nw_, nh_, [&](std::uint64_t i, int, int) { return m.threshold_sigma_v * c.normal(i); });
         }
     }
     if (noise_on_) {
@@ -80,10 +83,10 @@ NoiseModel::NoiseModel(const config::CoreConfig& core, const NoiseConfig& cfg, c
         if (dark_large_a_ > 0 || dark_small_a_ > 0) {
             if (pattern) {
                 dark_px_ = dark_pattern(w_, h_, m, s_dark_px, s_hot_px_sel, s_hot_px) * dark_large_a_;
-                dark_a_ = dark_pattern(w_, h_, m, s_dark_a, s_hot_a_sel, s_hot_a) * dark_small_a_;
+                dark_a_ = dark_pattern(nw_, nh_, m, s_dark_a, s_hot_a_sel, s_hot_a) * dark_small_a_;
             } else {
                 dark_px_ = cv::Mat_<double>(h_, w_, dark_large_a_);
-                dark_a_ = cv::Mat_<double>(h_, w_, dark_small_a_);
+                dark_a_ = cv::Mat_<double>(nh_, nw_, dark_small_a_);
             }
         }
     }
@@ -99,9 +102,9 @@ double NoiseModel::va_shot_sigma_v(double vth_v, double c_a_f) const
     return std::sqrt(kElementaryCharge_C * std::max(v_reset_v_ - vth_v, 0.0) / c_a_f);
 }
 
-sc::FrameEffects NoiseModel::frame(std::int64_t frame) const
+kernels::FrameEffects NoiseModel::frame(std::int64_t frame) const
 {
-    sc::FrameEffects fx;
+    kernels::FrameEffects fx;
     if (!active()) return fx;
     fx.prnu_gain = prnu_;
     fx.small_ratio_gain = ratio_;
@@ -120,7 +123,7 @@ sc::FrameEffects NoiseModel::frame(std::int64_t frame) const
 
     if (n.reset_ktc && kt > 0) {
         const Counter cva(seed, s_rst_va, fr), cpx(seed, s_rst_vpx, fr);
-        fx.va_reset_noise_v = fill(w_, h_, [&](std::uint64_t i, int y, int x) { return std::sqrt(kt / ca(y, x)) * cva.normal(i); });
+        fx.va_reset_noise_v = fill(nw_, nh_, [&](std::uint64_t i, int y, int x) { return std::sqrt(kt / ca(y, x)) * cva.normal(i); });
         const double s = std::sqrt(kt / c_px_f_);
         fx.vpx_reset_noise_v = fill(w_, h_, [&](std::uint64_t i, int, int) { return s * cpx.normal(i); });
     }
@@ -130,14 +133,14 @@ sc::FrameEffects NoiseModel::frame(std::int64_t frame) const
         const Counter c(seed, s_va_shot, fr);
         const cv::Mat_<double> fpn = vth_fpn_;
         const double vth0 = vth_uniform_v_;
-        fx.vth_offset_v = fill(w_, h_, [&](std::uint64_t i, int y, int x) {
+        fx.vth_offset_v = fill(nw_, nh_, [&](std::uint64_t i, int y, int x) {
             const double off = fpn.empty() ? 0.0 : fpn(y, x);
             return off + va_shot_sigma_v(vth0 + off, ca(y, x)) * c.normal(i);
         });
     }
     if (n.pulse_ktc && kt > 0) {
         auto pulse = std::make_shared<std::uint64_t>(0);
-        const int w = w_, h = h_;
+        const int w = nw_, h = nh_;
         fx.at_pulse_end = [=](cv::Mat_<double>& va) {
             // Stream per (frame, pulse): draws of pulse k never repeat those of pulse j.
             const Counter c(seed, s_pulse_va ^ mix64(++*pulse), fr);

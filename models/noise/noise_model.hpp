@@ -1,4 +1,4 @@
-// Noise and mismatch of the array (docs/design.md §3), as sc::FrameEffects.
+// Noise and mismatch of the array (docs/design.md §3), as kernels::FrameEffects.
 //
 // Fixed patterns (PRNU, ratio, thresholds, DSNU and hot pixels, C_a) are
 // generated once, from mismatch.seed, at construction and shared by every
@@ -12,7 +12,7 @@
 
 #include "config/sim_config.hpp"
 #include "noise/noise_config.hpp"
-#include "sc/frame_effects.hpp"
+#include "kernels/frame_effects.hpp"
 
 #include <opencv2/core.hpp>
 
@@ -24,14 +24,20 @@ class NoiseModel {
 public:
     // `c_a_plane`: per-node C_a (F) when C_a mismatch is on (rc::make_c_a_plane
     // from mismatch.c_a_sigma_rel / mismatch.rc_seed), else empty.
-    NoiseModel(const config::CoreConfig& core, const NoiseConfig& cfg, cv::Mat_<double> c_a_plane = {});
+    // `node_width` x `node_height`: the pixel architecture's Va node grid
+    // (0 = the pixel grid).  Effects of the large photodiodes (PRNU, their
+    // dark current, kTC of Vpx, shot and read noise) are drawn per pixel;
+    // effects of the Va nodes (ratio, threshold offsets, small-photodiode dark
+    // current, C_a, kTC of Va, Va shot noise) per node.
+    NoiseModel(const config::CoreConfig& core, const NoiseConfig& cfg, cv::Mat_<double> c_a_plane = {},
+               int node_width = 0, int node_height = 0);
 
     bool noise_on() const { return noise_on_; }
     bool mismatch_on() const { return mismatch_on_; }
     bool active() const { return noise_on_ || mismatch_on_; }
 
     // Everything the array applies to frame `frame` (>= 0).
-    sc::FrameEffects frame(std::int64_t frame) const;
+    kernels::FrameEffects frame(std::int64_t frame) const;
 
     // Fixed patterns (empty when the effect is off), for tests and docs.
     const cv::Mat_<double>& prnu_gain() const { return prnu_; }
@@ -48,7 +54,8 @@ public:
     double va_shot_sigma_v(double vth_v, double c_a_f) const;
 
 private:
-    int w_, h_;
+    int w_, h_;    // pixel grid
+    int nw_, nh_;  // Va node grid
     NoiseConfig cfg_;
     double v_reset_v_, vth_uniform_v_, c_px_f_, c_a_uniform_f_, delay_s_;
     bool noise_on_, mismatch_on_;

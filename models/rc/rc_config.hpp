@@ -1,6 +1,6 @@
 // Parameters of the finite-resistance switch network (docs/design.md §3–4).
 //
-// The lead registers `switches.model`, `switches.pulse_width` and `pixel.c_a`;
+// models/config registers `switches.model`, `switches.pulse_width` and `pixel.c_a`;
 // this file owns the keys that only the RC model, its mismatch and the switch
 // charge injection use.  Every value is SI; estimates and their sources are in
 // docs/models/switch_network_rc.md.

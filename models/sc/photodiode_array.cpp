@@ -12,42 +12,57 @@ using kernels::Segment;
 photodiode_array::photodiode_array(sc_core::sc_module_name nm, int width, int height)
     : sc_core::sc_module(nm)
 {
-    planes_.i_px_a = cv::Mat_<double>(height, width, 0.0);
-    planes_.q_s = cv::Mat_<double>(height, width, 0.0);
-    planes_.on = cv::Mat_<std::uint8_t>(height, width, std::uint8_t(1));
+    set_architecture(std::make_shared<pixel::PaperPixel>(width, height));
+}
+
+void photodiode_array::set_architecture(std::shared_ptr<const pixel::PixelArchitecture> arch)
+{
+    if (!arch) SC_REPORT_ERROR("sehdr/photodiode_array", "null pixel architecture");
+    arch_ = std::move(arch);
+    const int nh = arch_->node_height(), nw = arch_->node_width();
+    i_pix_ = cv::Mat_<double>(arch_->pixel_height(), arch_->pixel_width(), 0.0);
+    planes_ = kernels::ArrayPlanes{};
+    planes_.i_px_a = arch_->node_current(i_pix_);
+    planes_.q_s = cv::Mat_<double>(nh, nw, 0.0);
+    planes_.on = cv::Mat_<std::uint8_t>(nh, nw, std::uint8_t(1));
+    last_i_data_ = nullptr;
 }
 
 void photodiode_array::begin_frame(const stimuli::FrameStimulus& stim, double window_end_s,
-                                   bool keep_va_plane, const FrameEffects& fx)
+                                   bool keep_va_plane, const kernels::FrameEffects& fx)
 {
     if (stim.photocurrent_a.rows != height() || stim.photocurrent_a.cols != width())
         SC_REPORT_ERROR("sehdr/photodiode_array", "stimulus plane size differs from the array");
     effects_ = fx;
-    const int H = height(), W = width();
-    k_a_ = 1.0 / (electrical.m * electrical.c_a_f);
+    const pixel::PixelArchitecture& A = *arch_;
+    const int H = A.node_height(), W = A.node_width();
+    k_a_ = params.k_a_uniform;
     const bool per_pixel_a = !fx.small_ratio_gain.empty() || !fx.dark_a_a.empty() || !fx.c_a_f.empty() ||
                              !fx.prnu_gain.empty() || !fx.dark_px_a.empty();
+    // Large photodiodes (pixel grid): I_px,eff = I * PRNU + dark.
     if (fx.prnu_gain.empty() && fx.dark_px_a.empty()) {
-        planes_.i_px_a = stim.photocurrent_a;  // shared, not copied: a still scene costs nothing
+        i_pix_ = stim.photocurrent_a;  // shared, not copied: a still scene costs nothing
     } else {
-        planes_.i_px_a = stim.photocurrent_a.clone();
-        if (!fx.prnu_gain.empty()) planes_.i_px_a = planes_.i_px_a.mul(fx.prnu_gain);
-        if (!fx.dark_px_a.empty()) planes_.i_px_a += fx.dark_px_a;
+        i_pix_ = stim.photocurrent_a.clone();
+        if (!fx.prnu_gain.empty()) i_pix_ = i_pix_.mul(fx.prnu_gain);
+        if (!fx.dark_px_a.empty()) i_pix_ += fx.dark_px_a;
     }
-    // The small photodiode's slew per unit of large-photodiode current, per
-    // pixel: a_i = I_px,i * k_a,i; k_a folds in its own dark current and ratio.
+    // Va nodes (node grid): driven by the architecture's node current.
+    planes_.i_px_a = A.node_current(i_pix_);
+    // The small photodiode's slew per unit of node current, per node:
+    // a_i = I_node,i * k_a,i; k_a folds in its own dark current and ratio.
     if (per_pixel_a && (!fx.small_ratio_gain.empty() || !fx.dark_a_a.empty() || !fx.c_a_f.empty())) {
+        const cv::Mat_<double> light =
+            A.node_current(fx.prnu_gain.empty() ? stim.photocurrent_a : cv::Mat_<double>(stim.photocurrent_a.mul(fx.prnu_gain)));
         planes_.k_a.create(H, W);
         planes_.c_a_f.create(H, W);
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) {
-                const double c = fx.c_a_f.empty() ? electrical.c_a_f : fx.c_a_f(y, x);
-                const double ia_light = stim.photocurrent_a(y, x) *
-                                        (fx.prnu_gain.empty() ? 1.0 : fx.prnu_gain(y, x)) *
-                                        (fx.small_ratio_gain.empty() ? 1.0 : fx.small_ratio_gain(y, x));
-                const double ia = (ia_light + (fx.dark_a_a.empty() ? 0.0 : fx.dark_a_a(y, x))) / electrical.m;
+                const double c = fx.c_a_f.empty() ? params.electrical.c_a_f : fx.c_a_f(y, x);
+                const double ia_light = light(y, x) * (fx.small_ratio_gain.empty() ? 1.0 : fx.small_ratio_gain(y, x));
+                const double ia = (ia_light + (fx.dark_a_a.empty() ? 0.0 : fx.dark_a_a(y, x))) / params.electrical.m;
                 const double ipx = planes_.i_px_a(y, x);
-                // a = ia / c expressed per ampere of I_px (I_px = 0: keep the dark slew in k).
+                // a = ia / c expressed per ampere of node current (0: keep the dark slew in k).
                 planes_.k_a(y, x) = ipx > 0 ? ia / (c * ipx) : 0.0;
                 planes_.c_a_f(y, x) = c;
             }
@@ -56,7 +71,7 @@ void photodiode_array::begin_frame(const stimuli::FrameStimulus& stim, double wi
         planes_.c_a_f.release();
     }
     if (!fx.vth_offset_v.empty()) {
-        planes_.vth_v = fx.vth_offset_v + vth_uniform_v;
+        planes_.vth_v = fx.vth_offset_v + params.vth_uniform_v;
     } else {
         planes_.vth_v.release();
     }
@@ -77,21 +92,21 @@ void photodiode_array::begin_frame(const stimuli::FrameStimulus& stim, double wi
         mean_slew_a_ = kernels::mean_slew_a(planes_, k_a_);
         last_i_data_ = reinterpret_cast<const double*>(planes_.i_px_a.data);
     }
-    kernels::reset_planes(planes_, electrical.v_reset_v, vth_uniform_v, electrical.hysteresis_v);
+    kernels::reset_planes(planes_, params.electrical.v_reset_v, params.vth_uniform_v, params.electrical.hysteresis_v);
     act_ = PlaneActivity{};
     count_buffers(cv::countNonZero(planes_.on));
     window_end_s_ = window_end_s;
     pending_.clear();
     connected_ = false;
     start_uniform_ = true;
-    start_v_ = electrical.v_reset_v;
+    start_v_ = params.electrical.v_reset_v;
     start_jump_ = false;  // reset_planes already decided every buffer on Vrst
     if (!fx.va_reset_noise_v.empty()) {
         planes_.va_v += fx.va_reset_noise_v;
         start_uniform_ = false;
         start_jump_ = true;  // the buffers see the noisy reset level
     }
-    last_mean_v_ = electrical.v_reset_v;
+    last_mean_v_ = params.electrical.v_reset_v;
     slew_valid_ = false;
     rc_phase_ = false;
     open(Segment::Kind::separate, 0.0, 0.0, false);
@@ -118,10 +133,10 @@ double photodiode_array::common_v(double t_s) const
     if (!connected_ || open_kind_ != Segment::Kind::common)
         return std::numeric_limits<double>::quiet_NaN();
     return kernels::ramp_v(open_v0_, gain_at(open_t0_) * mean_slew_a_, t_s - open_t0_,
-                           electrical.va_floor_v);
+                           params.electrical.va_floor_v);
 }
 
-void photodiode_array::close_open(double t_s)
+kernels::Segment photodiode_array::open_segment(double t_s) const
 {
     Segment s;
     s.kind = open_kind_;
@@ -131,10 +146,15 @@ void photodiode_array::close_open(double t_s)
     s.v0_common_v = open_v0_;
     s.slew_common_v_per_s = s.gain * mean_slew_a_;
     s.jump = open_jump_;
+    return s;
+}
+
+void photodiode_array::close_open(double t_s)
+{
+    const Segment s = open_segment(t_s);
     // An empty separate stretch changes nothing; an empty common one with a
     // jump still re-decides the buffers, so it stays.
-    if (t_s > open_t0_ || (s.kind == Segment::Kind::common && s.jump) ||
-        s.kind == Segment::Kind::frozen) {
+    if (t_s > open_t0_ || (s.kind == Segment::Kind::common && s.jump)) {
         pending_.push_back(s);
         if (on_segment) on_segment(s);
     }
@@ -162,9 +182,9 @@ kernels::PassResult photodiode_array::flush(bool store_va, const cv::Mat_<double
     spec.jump_at_start = start_jump_;
     spec.store_va = store_va;
     spec.window_end_s = window_end_s_;
-    spec.va_floor_v = electrical.va_floor_v;
-    spec.hysteresis_v = electrical.hysteresis_v;
-    spec.v_mid_v = vth_uniform_v;
+    spec.va_floor_v = params.electrical.va_floor_v;
+    spec.hysteresis_v = params.electrical.hysteresis_v;
+    spec.v_mid_v = params.vth_uniform_v;
     spec.k_a_uniform = k_a_;
     spec.force_on = force_on;
     spec.va_end = va_end;
@@ -185,7 +205,7 @@ void photodiode_array::count_buffers(std::int64_t on_now)
 void photodiode_array::add_sharing_loss(const kernels::PassResult& r)
 {
     // Weights are 1 with a uniform C_a, the node capacitances (F) otherwise.
-    const double unit = planes_.c_a_f.empty() ? electrical.c_a_f : 1.0;
+    const double unit = planes_.c_a_f.empty() ? params.electrical.c_a_f : 1.0;
     act_.sharing_loss_j +=
         energy::sharing_loss_from_sums_j(r.weighted_va_sq_sum, r.weighted_va_sum, r.weight_sum, unit);
 }
@@ -203,10 +223,10 @@ double photodiode_array::connect(double t_s)
         mean = r.mean_va();
     }
     // Every buffer now sees the mean (uniform threshold: each re-decides on it).
-    const double h = 0.5 * electrical.hysteresis_v;
+    const double h = 0.5 * params.electrical.hysteresis_v;
     const std::int64_t n = std::int64_t(planes_.width()) * planes_.height();
-    if (mean > vth_uniform_v + h) count_buffers(n);
-    else if (mean < vth_uniform_v - h) count_buffers(0);
+    if (mean > params.vth_uniform_v + h) count_buffers(n);
+    else if (mean < params.vth_uniform_v - h) count_buffers(0);
     start_uniform_ = true;
     start_v_ = mean;
     start_jump_ = false;
@@ -256,11 +276,11 @@ const cv::Mat_<double>& photodiode_array::slew_plane()
 void photodiode_array::begin_rc_phase(double t_s)
 {
     // Va is materialised in planes_.va_v at t_s.
-    if (!has_rc_solver()) SC_REPORT_ERROR("sehdr/photodiode_array", "rc switches without a solver");
+    if (!rc_ || !rc_->finite()) SC_REPORT_ERROR("sehdr/photodiode_array", "RC phase without a finite switch model");
     rc_phase_ = true;
     rc_t0_ = t_s;
     rc_gain_ = gain_at(t_s);
-    rc_settle_s_ = rc_.settle_time_s(planes_.va_v, slew_plane(), rc_gain_);
+    rc_settle_s_ = rc_->settle_time_s(planes_.va_v, slew_plane(), rc_gain_);
     last_transient_s_ = 0;
     open(Segment::Kind::transient, t_s, 0.0, false);
 }
@@ -270,7 +290,7 @@ cv::Mat_<double> photodiode_array::rc_transient_va(double t_s) const
     if (!rc_phase_ || open_kind_ != Segment::Kind::transient) return {};
     cv::Mat_<double> va = planes_.va_v.clone();
     const double d = std::min(t_s, rc_t0_ + rc_settle_s_) - rc_t0_;
-    if (d > 0) rc_.apply(va, slew_, rc_gain_, d);
+    if (d > 0) rc_->apply_closed(va, slew_, rc_gain_, d);
     return va;
 }
 
@@ -287,8 +307,8 @@ void photodiode_array::end_rc_transient(double t_end_s)
     // the end Va.  pending_ is empty: the RC phase started on a flushed plane.
     const double d = t_end_s - rc_t0_;
     planes_.va_v.copyTo(va_end_);
-    if (d > 0) rc_.apply(va_end_, slew_plane(), rc_gain_, d);
-    act_.sharing_loss_j += energy::rc_dissipation_j(planes_.va_v, va_end_, electrical.c_a_f, slew_plane(), rc_gain_, d);
+    if (d > 0) rc_->apply_closed(va_end_, slew_plane(), rc_gain_, d);
+    act_.sharing_loss_j += energy::rc_dissipation_j(planes_.va_v, va_end_, params.electrical.c_a_f, slew_plane(), rc_gain_, d);
     last_transient_s_ = d;
     close_open(t_end_s);
     const auto r = flush(true, &va_end_);
@@ -316,8 +336,9 @@ void photodiode_array::materialise_rc(double t_s)
     rc_phase_ = false;
 }
 
-void photodiode_array::connect_rc(double t_s)
+void photodiode_array::connect_rc(double t_s, const switches::SwitchModel& model)
 {
+    rc_ = &model;
     close_open(t_s);
     ++act_.pulses;
     const auto r = flush(true);
@@ -349,21 +370,30 @@ const cv::Mat_<double>& photodiode_array::finish(double t_end_s)
     // The buffer delay lets every pixel integrate d longer (see interval_update.hpp),
     // at the illumination of the start of the frame.
     const bool noisy = !effects_.vpx_reset_noise_v.empty() || bool(effects_.at_readout);
+    // Each large photodiode integrates while its node's buffer is on: its q.
+    const cv::Mat_<double> q_px = arch_->to_pixels(planes_.q_s);
     // With noise the rail is applied after it (the rail clips the noisy node).
-    kernels::compute_vpx(planes_, electrical.v_reset_v, electrical.c_px_f,
-                         noisy ? -std::numeric_limits<double>::infinity() : electrical.vpx_floor_v,
-                         gain_.front().gain * electrical.buffer_delay_s, vpx_);
+    kernels::compute_vpx(i_pix_, q_px, params.electrical.v_reset_v, params.electrical.c_px_f,
+                         noisy ? -std::numeric_limits<double>::infinity() : params.electrical.vpx_floor_v,
+                         gain_.front().gain * params.electrical.buffer_delay_s, vpx_);
     if (noisy) {
         if (!effects_.vpx_reset_noise_v.empty()) vpx_ += effects_.vpx_reset_noise_v;
-        if (effects_.at_readout) effects_.at_readout(vpx_, planes_.q_s, planes_.i_px_a);
-        cv::max(vpx_, electrical.vpx_floor_v, vpx_);
+        if (effects_.at_readout) effects_.at_readout(vpx_, q_px, i_pix_);
+        cv::max(vpx_, params.electrical.vpx_floor_v, vpx_);
     }
-    // Charge the next reset puts back: C_a·(Vrst − Va) and C_px·(Vrst − Vpx) per pixel.
-    const double n = double(planes_.width()) * planes_.height();
-    const double unit = planes_.c_a_f.empty() ? electrical.c_a_f : 1.0;
-    const double qa = unit * (electrical.v_reset_v * r.weight_sum - r.weighted_va_sum);
-    const double qpx = electrical.c_px_f * (electrical.v_reset_v * n - cv::sum(vpx_)[0]);
+    // Charge the next reset puts back: C_a·(Vrst − Va) per node and C_px·(Vrst − Vpx) per pixel.
+    const double n = double(width()) * height();
+    const double unit = planes_.c_a_f.empty() ? params.electrical.c_a_f : 1.0;
+    const double qa = unit * (params.electrical.v_reset_v * r.weight_sum - r.weighted_va_sum);
+    const double qpx = params.electrical.c_px_f * (params.electrical.v_reset_v * n - cv::sum(vpx_)[0]);
     act_.reset_charge_c = std::max(qa, 0.0) + std::max(qpx, 0.0);
+    // The pixel-grid view of the node planes, for dumps and testbenches.
+    if (!arch_->identity()) {
+        pixel_view_.i_px_a = i_pix_;
+        pixel_view_.q_s = q_px;
+        pixel_view_.tint_s = planes_.tint_s.empty() ? cv::Mat_<double>() : arch_->to_pixels(planes_.tint_s);
+        pixel_view_.va_v = planes_.va_v.empty() ? cv::Mat_<double>() : arch_->to_pixels(planes_.va_v);
+    }
     open(Segment::Kind::separate, t_end_s, 0.0, false);
     return vpx_;
 }

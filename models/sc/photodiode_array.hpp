@@ -6,13 +6,17 @@
 // kernels/interval_update.hpp.  No process, no signal per pixel.
 #pragma once
 
+#include "kernels/derived_params.hpp"
 #include "kernels/interval_update.hpp"
-#include "sc/frame_effects.hpp"
+#include "pixel/pixel_architecture.hpp"
+#include "kernels/frame_effects.hpp"
 #include "stimuli/stimulus.hpp"
+#include "switches/switch_model.hpp"
 
 #include <systemc>
 
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace sehdr::sc {
@@ -28,36 +32,28 @@ struct PlaneActivity {
 
 class photodiode_array : public sc_core::sc_module {
 public:
-    // Properties (set by sensor_chip before the first frame).
-    kernels::ElectricalParams electrical;
-    double vth_uniform_v = 0.75;  // Vmid + systematic offset
+    // Properties (set by sensor_chip before the first frame): the derived
+    // parameters (config::derive), electrical constants and the uniform threshold.
+    kernels::DerivedParams params;
 
     // Charge injection / clock feedthrough at every switch opening (falling
     // edge of GL_EN), as a fixed ΔV plane (V) added to Va; empty = off.
     cv::Mat_<double> switch_open_dv_v;
 
-    // The finite-RC solver of the array's grid (switches.model: rc).
-    struct RcSolver {
-        // Replaces va over a closed-switch stretch of duration_s (exact).
-        std::function<void(cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain,
-                           double duration_s)>
-            apply;
-        // Duration after which every transient from va is below 1e-12 V.
-        std::function<double(const cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain)>
-            settle_time_s;
-    };
-    void set_rc_solver(RcSolver s) { rc_ = std::move(s); }
-    bool has_rc_solver() const { return bool(rc_.apply) && bool(rc_.settle_time_s); }
-
+    // The paper's pixel (1x1) until set_architecture.
     explicit photodiode_array(sc_core::sc_module_name nm, int width, int height);
 
-    int width() const { return planes_.width(); }
-    int height() const { return planes_.height(); }
+    // Pixel architecture (models/pixel): node grid, node drive, gating.
+    void set_architecture(std::shared_ptr<const pixel::PixelArchitecture> arch);
+    const pixel::PixelArchitecture& architecture() const { return *arch_; }
+
+    int width() const { return arch_->pixel_width(); }   // pixel grid
+    int height() const { return arch_->pixel_height(); }
 
     // RST falling edge: loads the frame's photocurrent and resets every node.
     // `window_end_s` = T_max - buffer delay (on-time counts before it).
     void begin_frame(const stimuli::FrameStimulus& stim, double window_end_s, bool keep_va_plane,
-                     const FrameEffects& effects = {});
+                     const kernels::FrameEffects& effects = {});
     // Times below are seconds from the start of integration.
     // Illumination breakpoint: closes the open segment at t and reopens it
     // with the new gain (sensor_chip calls it at every gain segment start).
@@ -70,11 +66,13 @@ public:
     // Finite switches (docs/models/switch_network_rc.md, section 4): at the
     // rising edge Va is materialised and the RC phase starts; while its modes
     // decay (at most settle time, 1e-12 V) it is a `transient` segment whose
-    // end Va the solver gives exactly and whose buffers follow the straight
-    // line between the two ends; after that a `settled` segment (each node at
-    // the common ramp plus its quasi-static offset, exact).  At the falling
-    // edge the charge-injection ΔV and at_pulse_end are applied to Va.
-    void connect_rc(double t_s);
+    // end Va the switch model gives exactly and whose buffers follow the
+    // straight line between the two ends; after that a `settled` segment (each
+    // node at the common ramp plus its quasi-static offset, exact).  At the
+    // falling edge the charge-injection ΔV and at_pulse_end are applied to Va.
+    // The switch model belongs to switch_network; the array uses it for the
+    // phase (it must outlive the phase).
+    void connect_rc(double t_s, const switches::SwitchModel& model);
     void disconnect_rc(double t_s);
     // End of the transient of the RC phase in progress (s from the start of
     // integration; +inf when none is in progress), and the call that ends it
@@ -98,13 +96,8 @@ public:
     // End of integration: applies everything up to t_end, returns Vpx.
     const cv::Mat_<double>& finish(double t_end_s);
 
-    // The segment in progress (not yet closed), for probes' live values.
-    struct OpenSegment {
-        kernels::Segment::Kind kind;
-        double t0_s, v0_common_v;
-        bool jump;
-    };
-    OpenSegment open_segment() const { return {open_kind_, open_t0_, open_v0_, open_jump_}; }
+    // The segment in progress, as it would close at t_s (for probes' live values).
+    kernels::Segment open_segment(double t_s) const;
     // Characterization mode: every buffer forced to enable integration.
     bool force_on = false;
     // Current common voltage while connected (ideal), for traces and probes.
@@ -115,19 +108,24 @@ public:
     double gain_at(double t_s) const;
     const std::vector<stimuli::GainSegment>& gain_segments() const { return gain_; }
 
-    // Per-pixel values probes need (gain 1).
-    double slew_a(int x, int y) const
+    // Values probes need (gain 1): the Va node's slew and threshold (node
+    // coordinates) and the large photodiode's slew (pixel coordinates).
+    double slew_a(int nx, int ny) const
     {
-        return planes_.i_px_a(y, x) * (planes_.k_a.empty() ? k_a_ : planes_.k_a(y, x));
+        return planes_.i_px_a(ny, nx) * (planes_.k_a.empty() ? k_a_ : planes_.k_a(ny, nx));
     }
-    double slew_px(int x, int y) const { return planes_.i_px_a(y, x) / electrical.c_px_f; }
-    double threshold_v(int x, int y) const
+    double slew_px(int x, int y) const { return i_pix_(y, x) / params.electrical.c_px_f; }
+    double threshold_v(int nx, int ny) const
     {
-        return planes_.vth_v.empty() ? vth_uniform_v : planes_.vth_v(y, x);
+        return planes_.vth_v.empty() ? params.vth_uniform_v : planes_.vth_v(ny, nx);
     }
 
-    // Read access for dumps and tests (valid after finish()).
+    // Read access for dumps and tests (valid after finish()): the node-grid
+    // state, and its pixel-grid view (i_px_a, q_s, tint_s, va_v of each
+    // pixel's node; the node planes themselves for the paper's pixel).
     const kernels::ArrayPlanes& planes() const { return planes_; }
+    const kernels::ArrayPlanes& pixel_planes() const { return arch_->identity() ? planes_ : pixel_view_; }
+    const cv::Mat_<double>& pixel_current() const { return i_pix_; }
     kernels::ArrayPlanes& planes_mut() { return planes_; }
     const cv::Mat_<double>& vpx() const { return vpx_; }
     std::int64_t passes_run() const { return passes_; }
@@ -151,10 +149,13 @@ private:
     void count_buffers(std::int64_t on_now);
     void add_sharing_loss(const kernels::PassResult& r);
 
-    FrameEffects effects_;
+    kernels::FrameEffects effects_;
     PlaneActivity act_;
     std::int64_t on_count_ = 0;  // enabled buffers at the last exact evaluation
-    kernels::ArrayPlanes planes_;
+    std::shared_ptr<const pixel::PixelArchitecture> arch_;
+    kernels::ArrayPlanes planes_;     // node grid (planes_.i_px_a: node current)
+    cv::Mat_<double> i_pix_;          // large photodiodes' effective current (A), pixel grid
+    kernels::ArrayPlanes pixel_view_; // pixel-grid view when the node grid differs
     cv::Mat_<double> vpx_;
     std::vector<stimuli::GainSegment> gain_{{0.0, 1.0}};
     std::vector<kernels::Segment> pending_;
@@ -175,7 +176,7 @@ private:
     double window_end_s_ = 0;
     std::int64_t passes_ = 0;
     // Finite RC.
-    RcSolver rc_;
+    const switches::SwitchModel* rc_ = nullptr;  // switch_network's model, during an RC phase
     bool rc_phase_ = false;     // an RC phase (GL_EN high, rc) is in progress
     double rc_t0_ = 0, rc_gain_ = 1, rc_settle_s_ = 0, last_transient_s_ = 0;
     cv::Mat_<double> va_end_;   // Va at the end of the transient (solver output)

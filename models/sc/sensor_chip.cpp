@@ -23,22 +23,16 @@ sensor_chip::sensor_chip(sc_core::sc_module_name nm, const config::CoreConfig& c
       buffers("threshold_buffers"),
       adc("column_adc"),
       cfg_(cfg),
+      derived_(config::derive(cfg)),
       source_(source),
       mean_va_("mean_va", 0.0),
       v_mid_ref_("v_mid", cfg.pixel.v_mid_v)
 {
-    array.electrical = config::electrical_params(cfg);
-    buffers.v_mid_v = cfg.pixel.v_mid_v;
-    buffers.offset_v = cfg.buffers.offset_v;
-    buffers.hysteresis_v = cfg.buffers.hysteresis_v;
-    buffers.delay_s = cfg.buffers.delay_s;
-    array.vth_uniform_v = buffers.uniform_threshold_v();
-    switches.model = cfg.switches.model;
-    adc.params.bits = cfg.adc.bits;
-    adc.params.v_dark_v = cfg.adc.v_dark_v;
-    adc.params.v_sat_v = cfg.adc.v_sat_v;
+    array.params = derived_;
+    buffers.params = derived_;
+    adc.params = derived_.adc;
     adc.t_row = sc_core::sc_time(cfg.sequencer.t_row_s, sc_core::SC_SEC);
-    keep_va_plane = cfg.switches.model == "rc" || cfg.output.dump_analog;
+    keep_va_plane = cfg.switches.model == switches::Kind::rc || cfg.output.dump_analog;
     array.on_segment = [this](const Segment& s) { mirror_segment(s); };
     array.on_va_jump = [this] { resync_probes(); };
 
@@ -69,10 +63,12 @@ void sensor_chip::add_probe(const std::string& name, int x, int y)
     p.name = name;
     p.x = x;
     p.y = y;
+    p.nx = array.architecture().node_x(x);
+    p.ny = array.architecture().node_y(y);
     p.a = p.b = 0;
     p.th = buffers.thresholds(buffers.uniform_threshold_v());
     p.on = true;
-    p.v = cfg_.pixel.v_reset_v;
+    p.v = derived_.electrical.v_reset_v;
     p.q = 0;
     probe_sigs_.emplace_back(fmt::format("{}_va", name).c_str(), v_power_up_v);
     p.va_sig = &probe_sigs_.back();
@@ -103,8 +99,8 @@ void sensor_chip::begin_frame()
     linear_ = linear_mode.read();
     array.force_on = linear_;
     const auto stim = source_.frame(int(frame_), t_max_s_);
-    const double window = t_max_s_ - cfg_.buffers.delay_s;
-    array.begin_frame(stim, window, keep_va_plane, effects_for_frame ? effects_for_frame(frame_) : FrameEffects{});
+    const double window = derived_.window_end_s(t_max_s_);
+    array.begin_frame(stim, window, keep_va_plane || switches.finite(), effects_for_frame ? effects_for_frame(frame_) : kernels::FrameEffects{});
     // Illumination breakpoints inside the frame.
     gain_times_.clear();
     for (const auto& g : array.gain_segments())
@@ -114,14 +110,14 @@ void sensor_chip::begin_frame()
         gain_ev_.notify(t_int0_ + sc_core::sc_time(gain_times_[0], sc_core::SC_SEC) -
                         sc_core::sc_time_stamp());
     for (auto& p : probes_) {
-        p.a = array.slew_a(p.x, p.y);
+        p.a = array.slew_a(p.nx, p.ny);
         p.b = array.slew_px(p.x, p.y);
-        p.th = buffers.thresholds(array.threshold_v(p.x, p.y));
-        p.on = array.planes().on(p.y, p.x) != 0;
-        p.v = cfg_.pixel.v_reset_v;
+        p.th = buffers.thresholds(array.threshold_v(p.nx, p.ny));
+        p.on = array.planes().on(p.ny, p.nx) != 0;
+        p.v = derived_.electrical.v_reset_v;
         p.q = 0;
     }
-    mean_va_.write(cfg_.pixel.v_reset_v);
+    mean_va_.write(derived_.electrical.v_reset_v);
     in_frame_ = true;
 }
 
@@ -134,7 +130,7 @@ void sensor_chip::control()
             ++frame_;
             in_frame_ = false;
             // RST ties both nodes to Vrst while it is high.
-            for (auto& p : probes_) p.va_held = p.vpx_held = cfg_.pixel.v_reset_v;
+            for (auto& p : probes_) p.va_held = p.vpx_held = derived_.electrical.v_reset_v;
         } else {
             begin_frame();
         }
@@ -181,7 +177,7 @@ void sensor_chip::control()
         settle_ev_.cancel();
         ++frames_done_;
         if (on_analog_frame)
-            on_analog_frame(AnalogFrame{frame_, vpx, array.planes(), cfg_.buffers.delay_s, array.activity()});
+            on_analog_frame(AnalogFrame{frame_, vpx, array.pixel_planes(), derived_.electrical.buffer_delay_s, array.activity()});
         adc.start_readout(vpx);
         for (std::size_t i = 0; i < probes_.size(); ++i) {
             // Integration has ended: both nodes are held until the next RST.
@@ -209,7 +205,7 @@ void sensor_chip::rc_settle()
 void sensor_chip::resync_probes()
 {
     for (auto& p : probes_) {
-        p.v = array.planes().va_v(p.y, p.x);
+        p.v = array.planes().va_v(p.ny, p.nx);
         p.on = kernels::decide_after_jump(p.on, p.v, p.th);
     }
 }
@@ -226,71 +222,51 @@ void sensor_chip::gain_breakpoint()
     refresh_probes(true, &left);
 }
 
-// Segment closed by the array: advance each probe with the pass's arithmetic.
+// Segment closed by the array: advance each probe with the pass's function.
 void sensor_chip::mirror_segment(const Segment& s)
 {
-    const double dt = s.t1_s - s.t0_s;
-    const double win = std::clamp(t_max_s_ - cfg_.buffers.delay_s - s.t0_s, 0.0, dt);
+    const kernels::AdvanceContext ctx{derived_.window_end_s(t_max_s_), derived_.electrical.va_floor_v, linear_};
+    const bool transient = s.kind == Segment::Kind::transient;
     for (auto& p : probes_) {
-        if (s.kind == Segment::Kind::frozen) {
-            p.q += s.gain * ((p.on || linear_) ? win : 0.0);
-            p.v = array.planes().va_v(p.y, p.x);
-            p.on = kernels::decide_after_jump(p.on, p.v, p.th);
-        } else if (s.kind == Segment::Kind::transient) {
-            const double v1 = array.rc_transient_end_v()(p.y, p.x);
-            const auto st = kernels::step_transient(p.on, p.v, v1, dt, win, p.th);
-            p.q += s.gain * (linear_ ? win : st.on_time_s);
-            p.on = st.on_after;
-            p.v = v1;
-        } else {
-            double slew = s.gain * p.a;
-            if (s.kind == Segment::Kind::settled) {
-                slew = s.slew_common_v_per_s;
-            } else if (s.kind == Segment::Kind::common) {
-                if (s.jump) {
-                    p.v = s.v0_common_v;
-                    p.on = kernels::decide_after_jump(p.on, p.v, p.th);
-                }
-                slew = s.slew_common_v_per_s;
-            }
-            const auto st = kernels::step_segment(p.on, p.v, slew, dt, win, p.th, cfg_.pixel.va_floor_v);
-            p.q += s.gain * (linear_ ? win : st.on_time_s);
-            p.on = st.on_after;
-            p.v = st.v_after;
-        }
+        kernels::NodeState n{p.v, p.on, p.q};
+        kernels::advance(n, s, p.a, p.th, ctx, transient ? &array.rc_transient_end_v()(p.ny, p.nx) : nullptr);
+        p.v = n.v;
+        p.on = n.on;
+        p.q = n.q;
     }
 }
 
 // Va, Vpx and buffer state of a probe at time t inside the open segment,
-// and the start voltage and slew of that segment for this probe.
+// and the start voltage and slew of that segment for this probe.  The open
+// segment, cut at t, is advanced with the pass's function; inside a finite-RC
+// transient the switch model gives Va only at its end, so the display holds
+// the buffer state (transient_va draws Va).
 void sensor_chip::live(const ProbeState& p, double t, double& va, double& vpx, bool& on, double& v0,
                        double& slew, double& t0) const
 {
-    const auto os = array.open_segment();
-    const double g = array.gain_at(os.t0_s);
-    t0 = os.t0_s;
-    v0 = p.v;
-    slew = g * p.a;
-    on = p.on;
-    if (os.kind == Segment::Kind::common) {
-        v0 = os.v0_common_v;
-        if (os.jump) on = kernels::decide_after_jump(on, v0, p.th);
-        slew = g * array.mean_slew_a_v_per_s();
-    } else if (os.kind == Segment::Kind::settled) {
-        slew = g * array.mean_slew_a_v_per_s();  // own offset, common slew
-    } else if (os.kind == Segment::Kind::frozen || os.kind == Segment::Kind::transient) {
-        slew = 0;  // the RC solver gives Va only at the end of the transient
+    Segment s = array.open_segment(t);
+    s.t1_s = std::max(s.t1_s, s.t0_s);
+    t0 = s.t0_s;
+    const double dt = s.t1_s - s.t0_s;
+    const double win = std::clamp(derived_.window_end_s(t_max_s_) - t0, 0.0, dt);
+    if (s.kind == Segment::Kind::transient) {
+        v0 = p.v;
+        slew = 0;
+        va = transient_va(p, t);
+        on = p.on || linear_;
+        const double ton = (linear_ || p.on) ? win : 0.0;
+        vpx = std::max(derived_.electrical.v_reset_v - p.b * (p.q + s.gain * ton), derived_.electrical.vpx_floor_v);
+        return;
     }
-    const double dt = std::max(t - t0, 0.0);
-    const double win = std::clamp(t_max_s_ - cfg_.buffers.delay_s - t0, 0.0, dt);
-    const auto st = kernels::step_segment(on, v0, slew, dt, win, p.th, cfg_.pixel.va_floor_v);
-    va = st.v_after;
-    if (os.kind == Segment::Kind::transient) va = transient_va(p, t);
-    const bool held = os.kind == Segment::Kind::frozen || os.kind == Segment::Kind::transient;
-    const double ton = linear_ ? win : (held ? (on ? win : 0.0) : st.on_time_s);
-    if (!held) on = on && !(st.on_time_s < dt);
-    on = on || linear_;
-    vpx = std::max(cfg_.pixel.v_reset_v - p.b * (p.q + g * ton), cfg_.pixel.vpx_floor_v);
+    // A common segment starts from the common voltage (also after a split).
+    kernels::NodeState n{s.kind == Segment::Kind::common ? s.v0_common_v : p.v, p.on, p.q};
+    const kernels::AdvanceContext ctx{derived_.window_end_s(t_max_s_), derived_.electrical.va_floor_v, linear_};
+    v0 = n.v;
+    slew = kernels::segment_slew(s, p.a);
+    const auto r = kernels::advance(n, s, p.a, p.th, ctx, nullptr);
+    va = n.v;
+    on = (r.on_start && !(r.on_time_s < dt)) || linear_;
+    vpx = std::max(derived_.electrical.v_reset_v - p.b * n.q, derived_.electrical.vpx_floor_v);
 }
 
 std::vector<sensor_chip::Sample> sensor_chip::samples_now() const
@@ -322,7 +298,7 @@ void sensor_chip::refresh_probes(bool schedule, const std::vector<Sample>* left)
     double next = kInf;
     // While the nodes are one (ideal switches) the mean is known exactly at
     // any time; between pulses it is held at the last pulse's value.
-    if (in_frame_ && array.connected() && switches.model != "rc") mean_va_.write(array.common_v(t));
+    if (in_frame_ && array.connected() && !switches.finite()) mean_va_.write(array.common_v(t));
     bool jumped = false;
     for (std::size_t i = 0; i < probes_.size(); ++i) {
         auto& p = probes_[i];
@@ -353,21 +329,21 @@ void sensor_chip::refresh_probes(bool schedule, const std::vector<Sample>* left)
         // Next breakpoints of this probe: its buffer crossing, its Va reaching
         // the rail, its Vpx reaching the rail and the end of the integration window.
         if (slew > 0) {
-            const double t_clip = t0 + (v0 - cfg_.pixel.va_floor_v) / slew;
-            const double t_cross = t0 + kernels::fall_crossing_s(v0, slew, p.th.fall_v, cfg_.pixel.va_floor_v) +
-                                   cfg_.buffers.delay_s;
+            const double t_clip = t0 + (v0 - derived_.electrical.va_floor_v) / slew;
+            const double t_cross = t0 + kernels::fall_crossing_s(v0, slew, p.th.fall_v, derived_.electrical.va_floor_v) +
+                                   derived_.electrical.buffer_delay_s;
             for (double tb : {t_clip, t_cross})
                 if (tb > t && tb < t_max_s_) next = std::min(next, tb);
         }
-        const auto os = array.open_segment();
-        const bool held = os.kind == Segment::Kind::frozen || os.kind == Segment::Kind::transient;
-        const double g = array.gain_at(os.t0_s);
-        const double t_win = t_max_s_ - cfg_.buffers.delay_s;
-        if ((on || linear_) && !held && p.b * g > 0 && vpx > cfg_.pixel.vpx_floor_v) {
-            const double t_px = t + (vpx - cfg_.pixel.vpx_floor_v) / (p.b * g);
+        const auto os = array.open_segment(t);
+        const bool held = os.kind == Segment::Kind::transient;
+        const double g = os.gain;
+        const double t_win = derived_.window_end_s(t_max_s_);
+        if ((on || linear_) && !held && p.b * g > 0 && vpx > derived_.electrical.vpx_floor_v) {
+            const double t_px = t + (vpx - derived_.electrical.vpx_floor_v) / (p.b * g);
             if (t_px > t && t_px < std::min(t_max_s_, t_win)) next = std::min(next, t_px);
         }
-        if (cfg_.buffers.delay_s > 0 && t_win > t && t_win < t_max_s_) next = std::min(next, t_win);
+        if (derived_.electrical.buffer_delay_s > 0 && t_win > t && t_win < t_max_s_) next = std::min(next, t_win);
     }
     if (jumped) post_jump_ev_.notify(sc_core::sc_time::from_value(1));
     if (schedule && in_frame_ && next < kInf) {
@@ -401,7 +377,7 @@ double sensor_chip::transient_va(const ProbeState& p, double t) const
         rc_cache_va_ = array.rc_transient_va(t);
         rc_cache_tick_ = tick;
     }
-    return rc_cache_va_.empty() ? p.v : rc_cache_va_(p.y, p.x);
+    return rc_cache_va_.empty() ? p.v : rc_cache_va_(p.ny, p.nx);
 }
 
 void sensor_chip::probe_breakpoint() { refresh_probes(true); }

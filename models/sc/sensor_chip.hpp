@@ -32,7 +32,7 @@ namespace sehdr::sc {
 struct AnalogFrame {
     std::int64_t frame;
     const cv::Mat_<double>& vpx_v;
-    const kernels::ArrayPlanes& planes;  // q_s / tint_s (s), va_v when kept
+    const kernels::ArrayPlanes& planes;  // pixel grid: q_s / tint_s (s), va_v when kept
     double buffer_delay_s;
     const PlaneActivity& activity;       // what the frame did (energy model)
 };
@@ -69,7 +69,7 @@ public:
 
     std::function<void(const AnalogFrame&)> on_analog_frame;
     // Noise and mismatch of each frame (models/noise); unset = the ideal closed form.
-    std::function<FrameEffects(std::int64_t frame)> effects_for_frame;
+    std::function<kernels::FrameEffects(std::int64_t frame)> effects_for_frame;
 
     struct ProbeView {
         std::string name;
@@ -87,8 +87,9 @@ public:
 private:
     struct ProbeState {
         std::string name;
-        int x, y;
-        double a, b;              // slews at gain 1 (V/s)
+        int x, y;                 // pixel (large photodiode)
+        int nx = 0, ny = 0;       // its Va node (pixel architecture)
+        double a, b;              // slews at gain 1 (V/s): its node's Va, its own Vpx
         kernels::Thresholds th;
         // State at the end of the last closed segment (mirrors the plane pass).
         bool on;
@@ -121,6 +122,7 @@ private:
               double& slew, double& t0) const;
 
     const config::CoreConfig& cfg_;
+    const kernels::DerivedParams derived_;  // built once from cfg_ (config::derive)
     const stimuli::StimulusSource& source_;
     std::deque<ProbeState> probes_;
     std::deque<analog_trace> probe_sigs_;

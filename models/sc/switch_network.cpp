@@ -3,16 +3,21 @@
 namespace sehdr::sc {
 
 switch_network::switch_network(sc_core::sc_module_name nm, photodiode_array& array)
-    : sc_core::sc_module(nm), array_(array)
+    : sc_core::sc_module(nm), array_(array), model_(std::make_unique<switches::IdealSwitches>())
 {
+}
+
+void switch_network::set_model(std::unique_ptr<switches::SwitchModel> m)
+{
+    if (!m) SC_REPORT_ERROR("sehdr/switch_network", "null switch model");
+    model_ = std::move(m);
 }
 
 double switch_network::close(double t_s)
 {
     ++pulses_;
-    if (model == "rc") {
-        if (!array_.has_rc_solver()) SC_REPORT_ERROR("sehdr/switch_network", "rc model without a solver");
-        array_.connect_rc(t_s);
+    if (model_->finite()) {
+        array_.connect_rc(t_s, *model_);
         return array_.last_mean_v();
     }
     return array_.connect(t_s);
@@ -20,7 +25,7 @@ double switch_network::close(double t_s)
 
 void switch_network::open(double t_s)
 {
-    if (model == "rc")
+    if (model_->finite())
         array_.disconnect_rc(t_s);
     else
         array_.disconnect(t_s);

@@ -7,7 +7,7 @@
 // outputs of probed pixels, which are real signals for the VCD.
 #pragma once
 
-#include "kernels/pixel_model.hpp"
+#include "kernels/derived_params.hpp"
 
 #include <systemc>
 
@@ -18,19 +18,13 @@ namespace sehdr::sc {
 
 class threshold_buffers : public sc_core::sc_module {
 public:
-    // Properties.
-    double v_mid_v = 0.75;
-    double offset_v = 0.0;
-    double hysteresis_v = 0.0;
-    double delay_s = 0.0;
+    // Properties: the derived parameters (uniform threshold, hysteresis, delay).
+    kernels::DerivedParams params;
 
     explicit threshold_buffers(sc_core::sc_module_name nm) : sc_core::sc_module(nm) {}
 
-    double uniform_threshold_v() const { return v_mid_v + offset_v; }
-    kernels::Thresholds thresholds(double vth_v) const
-    {
-        return kernels::make_thresholds(vth_v, hysteresis_v);
-    }
+    double uniform_threshold_v() const { return params.vth_uniform_v; }
+    kernels::Thresholds thresholds(double vth_v) const { return params.thresholds(vth_v); }
 
     // Output of a probed pixel's buffer (after its delay), traced in the VCD.
     sc_core::sc_signal<bool, sc_core::SC_UNCHECKED_WRITERS>& add_probe_output(const std::string& name)

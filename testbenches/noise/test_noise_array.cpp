@@ -21,10 +21,9 @@ namespace {
 
 // One frame with ideal switches: RST, pulses at k*T_adj of width pw, readout at T_max.
 cv::Mat_<double> drive(sc::photodiode_array& a, const app::FullConfig& c, const cv::Mat_<double>& I,
-                       const sc::FrameEffects& fx, double t_adj, bool linear = false)
+                       const kernels::FrameEffects& fx, double t_adj, bool linear = false)
 {
-    a.electrical = config::electrical_params(c.core);
-    a.vth_uniform_v = config::uniform_threshold_v(c.core);
+    a.params = config::derive(c.core);
     a.force_on = linear;
     const double t_max = c.core.sequencer.t_max_s, pw = c.core.switches.pulse_width_s;
     a.begin_frame({I, {{0.0, 1.0}}}, t_max, false, fx);
@@ -64,7 +63,7 @@ TEST_CASE("all noise off reproduces the closed form bit for bit", "[noise][off][
     // ... and that is the closed form of docs/design.md §2.
     kernels::ClosedFormInput in;
     in.i_px_a = I;
-    in.e = ideal.electrical;
+    in.e = ideal.params.electrical;
     in.t_adj_s = t_adj;
     in.t_max_s = off.core.sequencer.t_max_s;
     in.pulse_width_s = off.core.switches.pulse_width_s;

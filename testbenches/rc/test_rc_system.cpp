@@ -12,7 +12,7 @@
 #include "rc/tone_curve_metric.hpp"
 #include "sc/photodiode_array.hpp"
 
-#include "app/rc_solver.hpp"
+#include "switches/rc_switches.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -45,7 +45,7 @@ app::FullConfig scene_config(double t_adj_s, double pulse_width_s)
     auto cfg = test_config(kW, kH);
     cfg.core.sequencer.t_adj_s = t_adj_s;
     cfg.core.switches.pulse_width_s = pulse_width_s;
-    cfg.core.switches.model = "rc";
+    cfg.core.switches.model = switches::Kind::rc;
     cfg.core.output.vcd_samples_per_frame = 0;
     return cfg;
 }
@@ -62,15 +62,14 @@ cv::Mat_<double> array_frame(const std::string& name, const app::FullConfig& cfg
 {
     sc::photodiode_array a(name.c_str(), kW, kH);
     const auto& p = cfg.core.pixel;
-    a.electrical = config::electrical_params(cfg.core);
-    a.vth_uniform_v = config::uniform_threshold_v(cfg.core);
-    a.set_rc_solver(app::rc_solver(std::make_shared<rc::RcRedistributor>(kW, kH, cfg.rc.r_on_ohm, p.c_a_f),
-                                   p.va_floor_v));
+    a.params = config::derive(cfg.core);
+    const switches::RcSwitches<rc::RcRedistributor> sw(
+        std::make_unique<rc::RcRedistributor>(kW, kH, cfg.rc.r_on_ohm, p.c_a_f), p.va_floor_v);
     const double t_max = cfg.core.sequencer.t_max_s, t_adj = cfg.core.sequencer.t_adj_s;
     const double pw = cfg.core.switches.pulse_width_s;
     a.begin_frame({I, {{0.0, 1.0}}}, t_max, true);
     for (int k = 1; k * t_adj < t_max; ++k) {
-        a.connect_rc(k * t_adj);
+        a.connect_rc(k * t_adj, sw);
         a.disconnect_rc(std::min(k * t_adj + pw, t_max));
     }
     return a.finish(t_max).clone();

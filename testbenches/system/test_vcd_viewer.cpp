@@ -161,7 +161,7 @@ TEST_CASE("VCD: inside a finite-RC pulse each probe's Va is sampled from the exa
     // mode ~ 15 us for 12 columns) during a 40 us pulse.
     const int w = 12, h = 6;
     auto cfg = test_config(w, h);
-    cfg.core.switches.model = "rc";
+    cfg.core.switches.model = switches::Kind::rc;
     cfg.rc.r_on_ohm = 1e-6 / cfg.core.pixel.c_a_f;
     cfg.core.switches.pulse_width_s = 40e-6;
     cfg.core.sequencer.t_adj_s = 3e-3;

@@ -1,4 +1,5 @@
-// Non-idealities of one frame, as the photodiode array applies them.
+// Non-idealities of one frame, as the photodiode array applies them (plain C++:
+// the noise models fill it without depending on SystemC).
 //
 // The noise and mismatch models (models/noise) fill this per frame; the array
 // only knows where each effect enters the exact interval update.  Every
@@ -10,7 +11,7 @@
 
 #include <functional>
 
-namespace sehdr::sc {
+namespace sehdr::kernels {
 
 struct FrameEffects {
     // Photocurrents: I_px,eff = I_px * prnu_gain + dark_px_a (A); the small
@@ -38,4 +39,4 @@ struct FrameEffects {
     bool needs_va_plane() const { return !va_reset_noise_v.empty() || bool(at_pulse_end); }
 };
 
-}  // namespace sehdr::sc
+}  // namespace sehdr::kernels
