@@ -135,7 +135,7 @@ void RunOutputs::frame(const sc::TunedFrame& t, const cv::Mat& codes)
 {
     const auto& d = t.decision;
     csv_ << t.info.frame << ',' << csv_real(double(t.info.t_adj_ps) / 1e12) << ',' << t.metrics.sat_pixels << ','
-         << csv_real(t.metrics.corr) << ',' << d.phase << ',' << csv_real(t.mean_code) << ',' << d.event << ','
+         << csv_real(t.metrics.corr) << ',' << tuner::phase_name(d.phase) << ',' << csv_real(t.mean_code) << ',' << d.event << ','
          << csv_real(d.next_t_adj_s) << ',' << csv_real(d.t_prev_s) << ',' << d.prev_sat << ','
          << csv_real(d.prev_corr) << ',' << csv_real(t.info.capture_start.to_seconds()) << ','
          << csv_real(t.info.capture_end.to_seconds()) << ',' << csv_real(t.arrived.to_seconds()) << ','
@@ -199,7 +199,7 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
     j["t_adj_s_per_frame"] = seq;
     if (!t_adj_s_per_frame_.empty()) {
         const auto& d = last_.decision;
-        j["final_tuner_state"] = {{"policy", cfg_.tuner.policy}, {"phase", d.phase}, {"event", d.event},
+        j["final_tuner_state"] = {{"policy", cfg_.tuner.policy}, {"phase", tuner::phase_name(d.phase)}, {"event", d.event},
                                   {"next_t_adj_s", d.next_t_adj_s}, {"t_prev_s", d.t_prev_s},
                                   {"prev_sat", d.prev_sat},
                                   {"prev_corr", std::isfinite(d.prev_corr) ? nlohmann::json(d.prev_corr) : nlohmann::json("-inf")}};

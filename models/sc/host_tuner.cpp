@@ -40,7 +40,11 @@ void host_tuner::trace(sc_core::sc_trace_file* tf) const
 
 const std::vector<std::pair<int, std::string>>& tuner_phase_codes()
 {
-    static const std::vector<std::pair<int, std::string>> t{{0, "fixed"}, {1, "tuning"}, {2, "locked"}};
+    static const std::vector<std::pair<int, std::string>> t = [] {
+        std::vector<std::pair<int, std::string>> v;
+        for (const auto& [p, n] : tuner::phase_names()) v.emplace_back(int(p), n);
+        return v;
+    }();
     return t;
 }
 
@@ -162,7 +166,7 @@ void host_tuner::run()
         t.decision = policy_->observe(obs);
         sig_sat_.write(t.metrics.sat_pixels);
         sig_corr_.write(t.metrics.corr);
-        sig_phase_.write(t.decision.phase == "tuning" ? 1 : t.decision.phase == "locked" ? 2 : 0);
+        sig_phase_.write(int(t.decision.phase));
         sig_event_.write(tuner_code(tuner_event_codes(), t.decision.event));
         sig_decisions_.write(sig_decisions_.read() + 1);
         // The write leaves after the computation and crosses the link.

@@ -15,7 +15,7 @@ Decision FixedPolicy::observe(const Observation& obs)
 {
     Decision d;
     d.next_t_adj_s = t_adj_s_;
-    d.phase = "fixed";
+    d.phase = Phase::fixed;
     d.event = "fixed";
     d.t_prev_s = t_adj_s_;
     d.prev_sat = obs.sat_pixels;

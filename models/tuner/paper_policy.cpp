@@ -62,7 +62,7 @@ Decision PaperPolicy::decision(const char* event) const
 {
     Decision d;
     d.next_t_adj_s = t_of(step_);
-    d.phase = locked_ ? "locked" : "tuning";
+    d.phase = locked_ ? Phase::locked : Phase::tuning;
     d.event = event;
     d.t_prev_s = t_of(prev_step_);
     d.prev_sat = prev_sat_;

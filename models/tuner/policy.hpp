@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sehdr::tuner {
@@ -22,9 +23,28 @@ struct Observation {
     double corr = 0.0;               // criterion value
 };
 
+// Tuner phase; the values are the codes of host.phase in the VCD.
+enum class Phase : int { fixed = 0, tuning = 1, locked = 2 };
+
+// The one name table of the phases (frames.csv, summary.json, the VCD's code table).
+inline const std::vector<std::pair<Phase, std::string>>& phase_names()
+{
+    static const std::vector<std::pair<Phase, std::string>> t{
+        {Phase::fixed, "fixed"}, {Phase::tuning, "tuning"}, {Phase::locked, "locked"}};
+    return t;
+}
+
+inline const std::string& phase_name(Phase p)
+{
+    for (const auto& [e, n] : phase_names())
+        if (e == p) return n;
+    static const std::string unknown = "?";
+    return unknown;
+}
+
 struct Decision {
     double next_t_adj_s = 0.0;  // [s] value to write to the FPGA now (write it every frame)
-    std::string phase;          // "tuning" | "locked" (paper) | "fixed"
+    Phase phase = Phase::fixed; // tuning | locked (paper, searches) | fixed
     // What this frame did: "improve" (T_adj += ΔT_adj), "cap" (improved, next
     // T_adj clamped to T_max, still tuning), "cap_stop" (improved at T_max with
     // tuner.cap_stops: locked there), "stop" (no improvement: back to T_prev,

@@ -66,7 +66,7 @@ Decision SearchPolicy::decision(const char* event) const
 {
     Decision d;
     d.next_t_adj_s = target_s_;
-    d.phase = locked_ ? "locked" : "tuning";
+    d.phase = locked_ ? Phase::locked : Phase::tuning;
     d.event = event;
     d.t_prev_s = best_t_s_;
     d.prev_sat = locked_ ? ref_sat_ : best_sat_;

@@ -57,7 +57,7 @@ TEST_CASE("paper: an improving frame records it and steps T_adj by delta_t_adj",
     // First frame: any sat < W*H + 1 and any corr > -inf improves.
     const Decision d0 = p.observe(obs(0.0, 76800, 0.2));
     CHECK(d0.event == "improve");
-    CHECK(d0.phase == "tuning");
+    CHECK(d0.phase == sehdr::tuner::Phase::tuning);
     CHECK(d0.next_t_adj_s == k_dt);
     CHECK(d0.t_prev_s == 0.0);
     CHECK(d0.prev_sat == 76800);
@@ -94,7 +94,7 @@ TEST_CASE("paper: the first non-improving frame stops at the last improving T_ad
     for (int i = 0; i < 8; ++i) CHECK(ds[i].event == "improve");
     const Decision& stop = ds[8];  // frame captured at 6.4 ms is worse
     CHECK(stop.event == "stop");
-    CHECK(stop.phase == "locked");
+    CHECK(stop.phase == sehdr::tuner::Phase::locked);
     CHECK(stop.next_t_adj_s == Approx(5.6e-3));
     CHECK(stop.t_prev_s == Approx(5.6e-3));
     CHECK(stop.prev_sat == 5000 - 600 * 7);            // metrics of the optimum, not of
@@ -138,7 +138,7 @@ TEST_CASE("paper: locked holds T_adj and, by default, the optimum's metrics",
     // Small changes (noise): no restart, reference stays at the optimum's metrics.
     const Decision d = p.observe(obs(5.6e-3, 900, 0.95));
     CHECK(d.event == "lock_hold");
-    CHECK(d.phase == "locked");
+    CHECK(d.phase == sehdr::tuner::Phase::locked);
     CHECK(d.next_t_adj_s == Approx(5.6e-3));
     CHECK(d.prev_sat == 800);
     CHECK(d.prev_corr == Approx(0.97));
@@ -189,7 +189,7 @@ TEST_CASE("paper: sat up and corr down together restart from the init state",
     PaperPolicy p = locked_at_5p6ms();  // prev_sat 800, prev_corr 0.97
     const Decision d = p.observe(obs(5.6e-3, 961, 0.775));  // > 1.2*800, < 0.8*0.97
     CHECK(d.event == "restart");
-    CHECK(d.phase == "tuning");
+    CHECK(d.phase == sehdr::tuner::Phase::tuning);
     CHECK(d.next_t_adj_s == 0.0);
     CHECK(d.t_prev_s == 0.0);
     CHECK(d.prev_sat == k_pixels + 1);
@@ -223,7 +223,7 @@ TEST_CASE("paper: T_adj is capped at T_max, the literal flowchart stops one fram
     CHECK(c1.next_t_adj_s == 2.0e-3);
     const Decision c2 = p.observe(obs(2.0e-3, 600, 0.4));  // improves at T_max
     CHECK(c2.event == "cap");
-    CHECK(c2.phase == "tuning");
+    CHECK(c2.phase == sehdr::tuner::Phase::tuning);
     CHECK(c2.next_t_adj_s == 2.0e-3);
     CHECK(c2.t_prev_s == 2.0e-3);
     const Decision s = p.observe(obs(2.0e-3, 600, 0.4));  // same value, same metrics
@@ -242,7 +242,7 @@ TEST_CASE("paper: cap_stops locks at T_max on the first improving frame there",
     p.observe(obs(1.6e-3, 700, 0.3));
     const Decision d = p.observe(obs(2.0e-3, 600, 0.4));
     CHECK(d.event == "cap_stop");
-    CHECK(d.phase == "locked");
+    CHECK(d.phase == sehdr::tuner::Phase::locked);
     CHECK(d.next_t_adj_s == 2.0e-3);
     CHECK(d.prev_sat == 600);
 }
@@ -299,7 +299,7 @@ TEST_CASE("paper: a frame captured with another T_adj is pending and changes not
     // A second frame still captured with 0 (late write): ignored.
     const Decision d = p.observe(obs(0.0, 5000, 0.5));
     CHECK(d.event == "pending");
-    CHECK(d.phase == "tuning");
+    CHECK(d.phase == sehdr::tuner::Phase::tuning);
     CHECK(d.next_t_adj_s == k_dt);  // keep writing the value under evaluation
     CHECK(d.prev_sat == 5000);
     // Without the rule (sat 5000 < 5000 false) it would have stopped at 0.
@@ -344,7 +344,7 @@ TEST_CASE("paper: one- and two-frame write delay and repeated frames settle on t
             PaperPolicy p = paper();
             const auto r = run_loop(p, scene, 40, delay, 0.0, repeat);
             CHECK(r.decisions.back().next_t_adj_s == Approx(5.6e-3));
-            CHECK(r.decisions.back().phase == "locked");
+            CHECK(r.decisions.back().phase == sehdr::tuner::Phase::locked);
             // The evaluated frames are exactly those of the loop without delay.
             std::vector<std::string> evaluated;
             for (const auto& d : r.decisions)

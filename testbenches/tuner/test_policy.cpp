@@ -22,7 +22,7 @@ TEST_CASE("fixed: keeps the initial T_adj and reports phase fixed", "[tuner][pol
     for (std::int64_t sat : {0, 500, 76800}) {
         const Decision d = p->observe({1, 4.0e-3, sat, 0.5});
         CHECK(d.next_t_adj_s == 4.0e-3);
-        CHECK(d.phase == "fixed");
+        CHECK(d.phase == sehdr::tuner::Phase::fixed);
         CHECK(d.event == "fixed");
         CHECK(d.t_prev_s == 4.0e-3);
         CHECK(d.prev_sat == sat);

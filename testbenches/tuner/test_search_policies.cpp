@@ -101,12 +101,12 @@ TEST_CASE("hump: paper locks at T_adj = 0, golden reaches the far optimum", "[tu
     auto paper = make_policy(cfg_for("paper"), k_pixels, k_tmax, 0.0);
     const auto rp = run_loop(*paper, s, 40, 0, 0.0);
     CHECK(rp.decisions.back().next_t_adj_s == 0.0);
-    CHECK(rp.decisions.back().phase == "locked");
+    CHECK(rp.decisions.back().phase == sehdr::tuner::Phase::locked);
 
     auto golden = make_policy(cfg_for("golden"), k_pixels, k_tmax, 0.0);
     const auto rg = run_loop(*golden, s, 60, 0, 0.0);
     const double t = rg.decisions.back().next_t_adj_s;
-    CHECK(rg.decisions.back().phase == "locked");
+    CHECK(rg.decisions.back().phase == sehdr::tuner::Phase::locked);
     CHECK(s(t).first == 0);  // past the hump: no saturated pixel
     // Within the golden tolerance (1/16 of the bracket midpoint) of 40 ms the
     // objective is within 1e-3 of the best.
@@ -126,7 +126,7 @@ TEST_CASE("dynamic_step: a far optimum in O(log) frames, fixed step in O(n)", "[
     exact.min_gain = 0.0;
     auto dyn = make_policy(exact, k_pixels, k_tmax, 0.0);
     const auto rd = run_loop(*dyn, s, 100, 0, 0.0);
-    REQUIRE(rd.decisions.back().phase == "locked");
+    REQUIRE(rd.decisions.back().phase == sehdr::tuner::Phase::locked);
     const double td = rd.decisions.back().next_t_adj_s;
     // Locks on the ΔT_adj lattice next to the peak.
     CHECK(std::abs(td - 60e-3) <= k_dt + 1e-12);
@@ -138,7 +138,7 @@ TEST_CASE("dynamic_step: a far optimum in O(log) frames, fixed step in O(n)", "[
     exact.policy = "from_previous";
     auto fp = make_policy(exact, k_pixels, k_tmax, 0.0);
     const auto rf = run_loop(*fp, s, 120, 0, 0.0);
-    REQUIRE(rf.decisions.back().phase == "locked");
+    REQUIRE(rf.decisions.back().phase == sehdr::tuner::Phase::locked);
     CHECK(std::abs(rf.decisions.back().next_t_adj_s - 60e-3) <= k_dt + 1e-12);
     CHECK(settle_index(rf) >= 75);  // one step per frame
 }
@@ -152,7 +152,7 @@ TEST_CASE("min_gain: a flat optimum locks where J first comes within min_gain of
         INFO(n);
         auto p = make_policy(cfg_for(n), k_pixels, k_tmax, 0.0);
         const auto r = run_loop(*p, s, 120, 0, 0.0);
-        REQUIRE(r.decisions.back().phase == "locked");
+        REQUIRE(r.decisions.back().phase == sehdr::tuner::Phase::locked);
         // Each accepted step gained more than 1e-3, the lock is within a few
         // min_gain of the peak (a bracket edge may sit up to a step away).
         CHECK(objective(s, r.decisions.back().next_t_adj_s) >= best - 5e-3);
@@ -184,7 +184,7 @@ TEST_CASE("no limit cycle: with metric noise every search policy locks once and 
         CHECK(stops == 1);
         CHECK(restarts == 0);
         CHECK(settle_index(r) < 60);
-        CHECK(r.decisions.back().phase == "locked");
+        CHECK(r.decisions.back().phase == sehdr::tuner::Phase::locked);
     }
 }
 
@@ -214,10 +214,10 @@ TEST_CASE("illumination step: every policy restarts on the first frame after it 
         };
         auto p = make_policy(cfg_for(n), k_pixels, k_tmax, 0.0);
         const auto r = run_loop(*p, scene, 140, 0, 0.0);
-        REQUIRE(r.decisions[59].phase == "locked");
+        REQUIRE(r.decisions[59].phase == sehdr::tuner::Phase::locked);
         CHECK(r.decisions[60].event == "restart");
         const double t = r.decisions.back().next_t_adj_s;
-        CHECK(r.decisions.back().phase == "locked");
+        CHECK(r.decisions.back().phase == sehdr::tuner::Phase::locked);
         CHECK(std::abs(t - 10e-3) <= 1.5e-3);
         int restarts = 0;
         for (const auto& d : r.decisions) restarts += d.event == "restart";
@@ -263,7 +263,7 @@ TEST_CASE("T_max: probes never exceed it, and an optimum at T_max locks there", 
         auto p = make_policy(c, k_pixels, k_tmax, 0.0);
         const auto r = run_loop(*p, rising, 80, 0, 0.0);
         for (const auto& d : r.decisions) CHECK(d.next_t_adj_s <= k_tmax);
-        CHECK(r.decisions.back().phase == "locked");
+        CHECK(r.decisions.back().phase == sehdr::tuner::Phase::locked);
         CHECK(r.decisions.back().next_t_adj_s == k_tmax);
     }
 }
