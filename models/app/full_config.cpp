@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <iostream>
 
 namespace sehdr::app {
 
@@ -81,6 +82,7 @@ void check_resource_limits(const FullConfig& c)
 void validate_all(const FullConfig& c)
 {
     config::validate_core(c.core);
+    if (const auto w = config::c_a_rule_warning(c.core); !w.empty()) std::cerr << "sehdr: warning: " << w << "\n";
     check_resource_limits(c);
     tuner::validate_tuner(c.tuner);
     noise::validate_noise(c.noise);

@@ -142,6 +142,13 @@ void Param::set_text(const std::string& text, const std::string& origin)
                                       origin, key_));
     parse_(text, origin);
     set_ = true;
+    if (on_set_) on_set_();
+}
+
+Param& Param::on_set(std::function<void()> f)
+{
+    on_set_ = std::move(f);
+    return *this;
 }
 
 void Param::set_node(const YAML::Node& node, const std::string& origin)
@@ -151,6 +158,7 @@ void Param::set_node(const YAML::Node& node, const std::string& origin)
         // (a map where a number belongs, ...) must still name file, line and key.
         try {
             take_node_(node, origin);
+            if (on_set_) on_set_();
         } catch (const YAML::Exception& e) {
             const auto m = e.mark;
             throw ConfigError(fmt::format("{}: {}: wrong type inside the value{}: {}", origin, key_,

@@ -45,6 +45,9 @@ public:
     Param& range(double lo, double hi);
     Param& open_below();  // value must be > lo, not >= lo
     Param& open_above();  // value must be < hi
+    // Called after every successful set (a rule between keys, e.g. a default
+    // that follows other keys until the key itself is given).
+    Param& on_set(std::function<void()> f);
 
     const std::string& key() const { return key_; }
     Kind kind() const { return kind_; }
@@ -74,6 +77,7 @@ private:
     std::function<void(const std::string&, const std::string&)> parse_;
     std::function<std::string()> show_;
     std::function<void(const YAML::Node&, const std::string&)> take_node_;
+    std::function<void()> on_set_;
     void check_range(double v, const std::string& text, const std::string& origin) const;
 };
 

@@ -66,12 +66,23 @@ void register_core_params(Registry& r, CoreConfig& c)
         .describe("VL_a: lower rail of the Va node (junction stops discharging)");
     r.add_real("pixel.vpx_floor", &c.pixel.vpx_floor_v, 0.0).unit("V").range(-1, 5)
         .describe("VL_px: lower rail of the Vpx node");
+    // The m / C_a rule: C_a follows the small photodiode's area (c_px / m)
+    // until pixel.c_a itself is given.
+    c.pixel.c_a_given = false;
+    auto follow = [&c] {
+        if (!c.pixel.c_a_given) c.pixel.c_a_f = c.pixel.c_px_f / c.pixel.m;
+    };
     r.add_real("pixel.c_px", &c.pixel.c_px_f, 20e-15).unit("F").range(0, 1e-9).open_below()
-        .describe("large (image-forming) photodiode node capacitance (estimate)");
+        .describe("large (image-forming) photodiode node capacitance (estimate)").on_set(follow);
     r.add_real("pixel.c_a", &c.pixel.c_a_f, 20e-15).unit("F").range(0, 1e-9).open_below()
-        .describe("small photodiode (Va) node capacitance; with c_a = c_px/m both nodes slew alike");
+        .describe("small photodiode (Va) node capacitance; default c_px/m (the capacitance follows the "
+                  "small photodiode's area, so both nodes slew alike); a value given here is kept, with a "
+                  "warning when it is not c_px/m")
+        .on_set([&c] { c.pixel.c_a_given = true; });
     r.add_real("pixel.m", &c.pixel.m, 1.0).range(0, 1e6).open_below()
-        .describe("area ratio large/small photodiode: I_a = I_px / m (prototype: 1)");
+        .describe("area ratio large/small photodiode: I_a = I_px / m (prototype: 1); pixel.c_a follows as c_px/m "
+                  "unless given")
+        .on_set(follow);
 
     r.add_real("buffers.offset", &c.buffers.offset_v, 0.0).unit("V").range(-1, 1)
         .describe("systematic threshold offset of every buffer: Vth = Vmid + offset");
@@ -139,6 +150,18 @@ void register_core_params(Registry& r, CoreConfig& c)
         .describe("master switch of every temporal noise source");
     r.add_bool("mismatch.enabled", &c.effects.mismatch_enabled, false)
         .describe("master switch of every fixed-pattern mismatch");
+}
+
+std::string c_a_rule_warning(const CoreConfig& c)
+{
+    const auto& p = c.pixel;
+    const double follows = p.c_px_f / p.m;
+    if (!p.c_a_given || std::fabs(p.c_a_f - follows) <= 1e-9 * follows) return {};
+    return fmt::format(
+        "pixel.c_a = {} F is not pixel.c_px / pixel.m = {} F / {} = {} F: the small photodiode's capacitance does "
+        "not follow its area, so Va slews {:.4g} times as fast as Vpx for the same light (drop pixel.c_a to let it "
+        "follow, or keep it to model a different node capacitance)",
+        p.c_a_f, p.c_px_f, p.m, follows, p.c_px_f / (p.m * p.c_a_f));
 }
 
 void validate_core(const CoreConfig& c)

@@ -22,7 +22,11 @@ struct ArrayConfig {
 struct PixelConfig {
     double v_reset_v, v_mid_v, va_floor_v, vpx_floor_v;
     double c_px_f, c_a_f, m;
+    // pixel.c_a was given: otherwise it follows the small photodiode's area,
+    // c_a = c_px / m (the registry keeps it so whenever pixel.c_px or pixel.m is set).
+    bool c_a_given = false;
 };
+
 
 struct BufferConfig {
     double offset_v;      // systematic threshold offset of every buffer (V)
@@ -84,6 +88,12 @@ struct CoreConfig {
 };
 
 void register_core_params(Registry& reg, CoreConfig& cfg);
+
+// The m / C_a rule (docs/config.md, pixel.c_a): the capacitance of the small
+// photodiode, C_a, follows its area (large area / m) unless given.  Returns an
+// empty string when consistent, else a warning naming the keys (C_a given and
+// not c_px / m: Va then slews C_px/(m C_a) times faster than Vpx).
+std::string c_a_rule_warning(const CoreConfig& cfg);
 
 // Cross-key checks of the core sections (each throws ConfigError naming the
 // keys and values involved).
