@@ -21,6 +21,15 @@ foreach(area rc tuner noise quality energy)
   endif()
 endforeach()
 
+# Pixel architectures (paper 1x1, shared Va k x k), their factory and area estimate.
+add_library(sehdr_pixel STATIC
+  pixel/shared_va_pixel.cpp
+  pixel/architecture_factory.cpp
+  pixel/pixel_area.cpp
+)
+target_include_directories(sehdr_pixel PUBLIC ${CMAKE_SOURCE_DIR}/models)
+target_link_libraries(sehdr_pixel PUBLIC opencv_core)
+
 # Switch models (ideal, rc, rc with mismatch) and their factory.
 add_library(sehdr_switches STATIC
   switches/switch_factory.cpp
@@ -40,7 +49,7 @@ add_library(sehdr_sc STATIC
   sc/host_tuner.cpp
 )
 target_include_directories(sehdr_sc PUBLIC ${CMAKE_SOURCE_DIR}/models ${CMAKE_SOURCE_DIR})
-target_link_libraries(sehdr_sc PUBLIC sehdr_kernels sehdr_config sehdr_fpga_regs sehdr_tuner sehdr_stimuli sehdr_energy
+target_link_libraries(sehdr_sc PUBLIC sehdr_pixel sehdr_kernels sehdr_config sehdr_fpga_regs sehdr_tuner sehdr_stimuli sehdr_energy
   PkgConfig::SYSTEMC PkgConfig::TLM fmt::fmt)
 
 # The application: configuration of a whole run, the system top, outputs.

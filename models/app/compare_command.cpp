@@ -1,3 +1,4 @@
+#include "pixel/pixel_area.hpp"
 #include "app/compare_command.hpp"
 
 #include "app/exit_codes.hpp"
@@ -563,10 +564,24 @@ int run_compare(const CompareArgs& args)
         // ---- scores
         tuner::MetricsEngine corr_engine(8, 0, tuner::make_criterion(cfg.tuner.criterion), 1);
         nlohmann::json jt = nlohmann::json::array();
+        // Fill factor of the sensor's pixel architecture (pixel_area.hpp: the area a shared Va
+        // node gives back); nan for baselines and references.
+        double ff_sensor = kNaN;
+        try {
+            pixel::AreaInputs ai;
+            ai.pitch_m = cfg.scene.radiometry.pitch_m;
+            ai.fill_factor = cfg.scene.radiometry.fill_factor;
+            ai.m = cfg.core.pixel.m;
+            ai.buffer_m2 = cfg.core.pixel.area_buffer_m2;
+            ai.switch_m2 = cfg.core.pixel.area_switch_m2;
+            ai.va_share = cfg.core.pixel.va_share;
+            ff_sensor = pixel::estimate_area(ai).fill_factor_shared;
+        } catch (const std::invalid_argument&) {
+        }
         std::ofstream csv(out->path("compare.csv"));
         csv << "technique,kind,tmqi,tmqi_s,tmqi_n,sat_pixels,ceiling_clip_pixels,corr,codes_used,entropy_bits,"
                "dark_rms_contrast,mean_code,clip_code,captures,readouts,energy_j,energy_to_result_j,latency_s,frames_to_result,"
-               "t_adj_s,motion_artefact\n";
+               "t_adj_s,motion_artefact,fill_factor\n";
         for (const auto& t : techs) {
             log("scoring " + t.name);
             write_image(out->path(t.name + ".png"), t.img);
@@ -580,7 +595,7 @@ int run_compare(const CompareArgs& args)
                 << real_text(f.entropy_bits) << ',' << real_text(f.dark_rms_contrast) << ',' << real_text(f.mean_code) << ','
                 << f.clip_code << ',' << t.captures << ',' << t.readouts << ',' << real_text(t.energy_j) << ',' << real_text(t.energy_to_result_j)
                 << ',' << real_text(t.latency_s) << ',' << t.frames_to_result << ',' << real_text(t.t_adj_s) << ','
-                << real_text(t.motion_artefact) << "\n";
+                << real_text(t.motion_artefact) << ',' << real_text(t.kind == "sensor" ? ff_sensor : kNaN) << "\n";
             cv::Mat hist = cv::Mat::zeros(256, 1, CV_64F);
             for (int i = 0; i < int(t.img.total()); ++i) hist.at<double>(t.img.data[i]) += 1;
             std::vector<double> hv(hist.begin<double>(), hist.end<double>());
@@ -593,6 +608,7 @@ int run_compare(const CompareArgs& args)
                           {"energy_j", real_json(t.energy_j)}, {"energy_to_result_j", real_json(t.energy_to_result_j)},
                           {"latency_s", real_json(t.latency_s)}, {"frames_to_result", t.frames_to_result},
                           {"t_adj_s", real_json(t.t_adj_s)}, {"motion_artefact", real_json(t.motion_artefact)},
+                          {"fill_factor", real_json(t.kind == "sensor" ? ff_sensor : kNaN)},
                           {"histogram", hv}});
         }
         csv.close();

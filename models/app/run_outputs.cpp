@@ -1,3 +1,4 @@
+#include "pixel/pixel_area.hpp"
 #include "app/run_outputs.hpp"
 
 #include "app/sehdr_system.hpp"
@@ -194,6 +195,25 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
     nlohmann::json probes = nlohmann::json::array();
     for (const auto& p : top.chip.probes()) probes.push_back({{"name", p.name}, {"x", p.x}, {"y", p.y}});
     j["probes"] = probes;
+    if (cfg_.core.pixel.va_share > 1) {
+        // The area the shared Va node buys (docs/models/pixel_architectures.md, "Area"); the
+        // paper's pixel writes no such block, so its summary stays as it was.
+        pixel::AreaInputs ai;
+        ai.pitch_m = cfg_.scene.radiometry.pitch_m;
+        ai.fill_factor = cfg_.scene.radiometry.fill_factor;
+        ai.m = cfg_.core.pixel.m;
+        ai.buffer_m2 = cfg_.core.pixel.area_buffer_m2;
+        ai.switch_m2 = cfg_.core.pixel.area_switch_m2;
+        ai.va_share = cfg_.core.pixel.va_share;
+        const auto a = pixel::estimate_area(ai);
+        j["pixel_area"] = {{"architecture", top.chip.array.architecture().name()},
+                           {"va_share", ai.va_share},
+                           {"fill_factor_unshared", a.fill_factor_unshared},
+                           {"fill_factor_shared", a.fill_factor_shared},
+                           {"freed_per_pixel_m2", a.freed_per_pixel_m2},
+                           {"per_node_m2", a.per_node_m2},
+                           {"nodes", top.chip.array.architecture().node_width() * top.chip.array.architecture().node_height()}};
+    }
     nlohmann::json seq = nlohmann::json::array();
     for (const double t : t_adj_s_per_frame_) seq.push_back(t);
     j["t_adj_s_per_frame"] = seq;

@@ -148,6 +148,7 @@ void sehdr_system::add_default_probes(const stimuli::StimulusSource& source, dou
     in.e.v_mid_v = config::uniform_threshold_v(cfg_.core);
     in.t_max_s = t_max_s;
     in.pulse_width_s = cfg_.core.switches.pulse_width_s;
+    in.va_share = s == 1 ? cfg_.core.pixel.va_share : 1;  // blocks only on the full grid
     in.gain.clear();
     for (const auto& g : stim.gain) in.gain.emplace_back(g.t_start_s, g.gain);
     if (in.gain.empty() || in.gain.front().first > 0) in.gain.insert(in.gain.begin(), {0.0, 1.0});

@@ -136,7 +136,7 @@ MetricRow point_metrics(const fs::path& run_out)
             for (auto it = j.begin(); it != j.end(); ++it)
                 if (it->is_number() && it.key() != "frames")
                     results[it.key()] = *it;
-            for (const char* section : {"metrics", "quality", "energy"})
+            for (const char* section : {"metrics", "quality", "energy", "pixel_area"})
                 if (j.contains(section) && j[section].is_object()) results[section] = j[section];
             MetricRow extra;
             summary_numbers(results, "", extra, 0);

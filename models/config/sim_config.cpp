@@ -84,6 +84,17 @@ void register_core_params(Registry& r, CoreConfig& c)
                   "unless given")
         .on_set(follow);
 
+    r.add_int("pixel.va_share", &c.pixel.va_share, 1).range(1, 1024)
+        .describe("pixel architecture: one small photodiode, Va node and buffer per k x k block of large "
+                  "photodiodes (block current = block mean / m, node capacitance pixel.c_a, partial blocks at "
+                  "the right and bottom edges); 1 = the paper's pixel");
+    r.add_real("pixel.area.buffer", &c.pixel.area_buffer_m2, 20e-12).unit("m^2").range(0, 1e-6)
+        .describe("area of one buffer (comparator inverter with its share of n-well spacing; estimate for "
+                  "0.18 um): the area figure of pixel.va_share only");
+    r.add_real("pixel.area.switch", &c.pixel.area_switch_m2, 2e-12).unit("m^2").range(0, 1e-6)
+        .describe("area of one GL_EN switch with its contacts (2 per node; estimate for 0.18 um): the area "
+                  "figure of pixel.va_share only");
+
     r.add_real("buffers.offset", &c.buffers.offset_v, 0.0).unit("V").range(-1, 1)
         .describe("systematic threshold offset of every buffer: Vth = Vmid + offset");
     r.add_real("buffers.hysteresis", &c.buffers.hysteresis_v, 0.0).unit("V").range(0, 1)

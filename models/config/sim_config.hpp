@@ -25,6 +25,11 @@ struct PixelConfig {
     // pixel.c_a was given: otherwise it follows the small photodiode's area,
     // c_a = c_px / m (the registry keeps it so whenever pixel.c_px or pixel.m is set).
     bool c_a_given = false;
+    // Pixel architecture: one small photodiode, Va node and buffer per
+    // va_share x va_share block (1 = the paper's pixel).
+    int va_share = 1;
+    double area_buffer_m2 = 20e-12;  // pixel.area.buffer (area estimate only)
+    double area_switch_m2 = 2e-12;   // pixel.area.switch (area estimate only)
 };
 
 

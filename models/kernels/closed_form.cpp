@@ -51,9 +51,7 @@ Ramp ramp(double v0, double slew, const std::vector<std::pair<double, double>>& 
     return r;
 }
 
-}  // namespace
-
-ClosedFormResult closed_form_frame(const ClosedFormInput& in)
+ClosedFormResult closed_form_nodes(const ClosedFormInput& in)
 {
     const auto& e = in.e;
     if (e.hysteresis_v != 0 || e.buffer_delay_s != 0)
@@ -116,6 +114,48 @@ ClosedFormResult closed_form_frame(const ClosedFormInput& in)
         for (int x = 0; x < W; ++x)
             r.vpx_v(y, x) = std::max(e.v_reset_v - in.i_px_a(y, x) * r.q_s(y, x) / e.c_px_f,
                                      e.vpx_floor_v);
+    return r;
+}
+
+}  // namespace
+
+ClosedFormResult closed_form_frame(const ClosedFormInput& in)
+{
+    const int k = in.va_share;
+    if (k < 1) throw std::invalid_argument("closed_form_frame: va_share must be >= 1");
+    if (k == 1) return closed_form_nodes(in);
+    // Node currents: the mean of each block, written out here block by block
+    // (independently of models/pixel).
+    const int H = in.i_px_a.rows, W = in.i_px_a.cols;
+    const int nh = (H + k - 1) / k, nw = (W + k - 1) / k;
+    ClosedFormInput nodes = in;
+    nodes.i_px_a = cv::Mat_<double>(nh, nw, 0.0);
+    for (int by = 0; by < nh; ++by)
+        for (int bx = 0; bx < nw; ++bx) {
+            double s = 0;
+            int cnt = 0;
+            for (int y = by * k; y < std::min(H, (by + 1) * k); ++y)
+                for (int x = bx * k; x < std::min(W, (bx + 1) * k); ++x, ++cnt) s += in.i_px_a(y, x);
+            nodes.i_px_a(by, bx) = s / cnt;
+        }
+    if (!in.vth_v.empty() && (in.vth_v.rows != nh || in.vth_v.cols != nw))
+        throw std::invalid_argument("closed_form_frame: with va_share > 1, vth_v is per node");
+    const ClosedFormResult n = closed_form_nodes(nodes);
+    ClosedFormResult r;
+    r.pulse_times_s = n.pulse_times_s;
+    r.pulse_means_v = n.pulse_means_v;
+    r.tint_s.create(H, W);
+    r.q_s.create(H, W);
+    r.va_v.create(H, W);
+    r.vpx_v.create(H, W);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const int by = y / k, bx = x / k;
+            r.tint_s(y, x) = n.tint_s(by, bx);
+            r.q_s(y, x) = n.q_s(by, bx);
+            r.va_v(y, x) = n.va_v(by, bx);
+            r.vpx_v(y, x) = std::max(in.e.v_reset_v - in.i_px_a(y, x) * n.q_s(by, bx) / in.e.c_px_f, in.e.vpx_floor_v);
+        }
     return r;
 }
 

@@ -26,6 +26,11 @@ struct ClosedFormInput {
     cv::Mat_<double> vth_v;    // optional per-pixel thresholds (else v_mid)
     // Piecewise-constant photocurrent multiplier: (start time s, gain), first at 0.
     std::vector<std::pair<double, double>> gain{{0.0, 1.0}};
+    // Shared-Va pixel (pixel.va_share): one Va node per k x k block, driven by
+    // the block's mean current (partial blocks at the right and bottom edges);
+    // vth_v, when given, is then per node.  Each pixel integrates while its
+    // block's buffer is on: Vpx_i = Vrst - I_i * q_block / C_px.
+    int va_share = 1;
 };
 
 struct ClosedFormResult {
@@ -37,6 +42,7 @@ struct ClosedFormResult {
     std::vector<double> pulse_means_v;  // V̄_k taken by every Va at t_k
 };
 
+// tint_s, q_s and va_v are per pixel (each pixel's block values when va_share > 1).
 ClosedFormResult closed_form_frame(const ClosedFormInput& in);
 
 // the design document's tone curve for identical pixels (a = b*k): response swing (V) of a

@@ -1,5 +1,7 @@
 #include "sc/sensor_chip.hpp"
 
+#include "pixel/architecture_factory.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -28,6 +30,7 @@ sensor_chip::sensor_chip(sc_core::sc_module_name nm, const config::CoreConfig& c
       mean_va_("mean_va", 0.0),
       v_mid_ref_("v_mid", cfg.pixel.v_mid_v)
 {
+    array.set_architecture(pixel::make_architecture(cfg.pixel.va_share, cfg.array.width, cfg.array.height));
     array.params = derived_;
     buffers.params = derived_;
     adc.params = derived_.adc;

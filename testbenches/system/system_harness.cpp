@@ -62,6 +62,7 @@ kernels::ClosedFormResult closed_form_for(const app::FullConfig& cfg, const cv::
     in.t_adj_s = t_adj_s;
     in.t_max_s = cfg.core.sequencer.t_max_s;
     in.pulse_width_s = cfg.core.switches.pulse_width_s;
+    in.va_share = cfg.core.pixel.va_share;
     in.gain.clear();
     for (const auto& g : gain) in.gain.emplace_back(g.t_start_s, g.gain);
     return kernels::closed_form_frame(in);

@@ -1,0 +1,8 @@
+# Pixel architectures: the node maps and the area estimate (plain C++), and the
+# shared-Va pixel through the whole SystemC system (one simulation per TEST_CASE).
+sehdr_add_test(test_pixel SOURCES test_pixel_architecture.cpp LIBS sehdr_pixel)
+
+sehdr_add_test(test_shared_va_system
+  SOURCES ${CMAKE_SOURCE_DIR}/testbenches/system/system_harness.cpp test_shared_va_system.cpp
+  LIBS sehdr_app)
+target_include_directories(test_shared_va_system PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/system)
