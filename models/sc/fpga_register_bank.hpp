@@ -7,11 +7,14 @@
 // last-frame T_ADJ, frame-done interrupt).
 //
 // Register map, error responses, check order, byte-enable/burst handling and latency are
-// documented in docs/models/fpga_registers.md; map() is the single source of the table.
+// documented in docs/models/fpga_registers.md; the registers themselves (decoding, behaviour,
+// reset values, documentation) are the rows of REGISTERS in sc/fpga_register_map.hpp.
 //
 // Rule followed throughout (as in qbox register models): a refused access changes no state.
 // The only exception is the point of a range refusal: STATUS.ERR_RANGE and ERR_INFO.
 #pragma once
+
+#include "sc/fpga_register_map.hpp"
 
 #include <systemc>
 #include <tlm>
@@ -21,90 +24,6 @@
 #include <vector>
 
 namespace sehdr::fpga {
-
-// What shapes one frame; latched into shadow copies at frame start. Times in ps (the SystemC
-// resolution); the registers hold them in ns, so every time must be a whole number of ns.
-struct FrameSettings {
-    std::uint64_t t_adj_ps = 0;
-    std::uint64_t t_max_ps = 0;
-    std::uint64_t pulse_width_ps = 0;
-    std::uint64_t frame_period_ps = 0;
-    bool linear_test_mode = false;  // buffers forced to enable integration (EMVA characterization)
-
-    bool operator==(const FrameSettings& o) const
-    {
-        return t_adj_ps == o.t_adj_ps && t_max_ps == o.t_max_ps &&
-               pulse_width_ps == o.pulse_width_ps && frame_period_ps == o.frame_period_ps &&
-               linear_test_mode == o.linear_test_mode;
-    }
-    bool operator!=(const FrameSettings& o) const { return !(*this == o); }
-};
-
-// The paper's prototype: T_adj = 0 (tuner start), T_max = 100 ms, 1 us pulses, 110 ms frame
-// period (T_max + a 10 ms gap for readout and the host round trip), linear test mode off.
-// These are the "reset" column of the documented map.
-FrameSettings prototype_frame_settings();
-
-// Register offsets (bytes from the bank base; 32-bit registers, little-endian).
-namespace reg {
-constexpr std::uint32_t ID = 0x00;
-constexpr std::uint32_t VERSION = 0x04;
-constexpr std::uint32_t CTRL = 0x08;
-constexpr std::uint32_t STATUS = 0x0C;
-constexpr std::uint32_t T_ADJ_NS = 0x10;
-constexpr std::uint32_t T_MAX_NS = 0x14;
-constexpr std::uint32_t PULSE_WIDTH_NS = 0x18;
-constexpr std::uint32_t FRAME_PERIOD_NS = 0x1C;
-constexpr std::uint32_t FRAME_COUNT = 0x20;
-constexpr std::uint32_t LAST_T_ADJ_NS = 0x24;
-constexpr std::uint32_t IRQ_STATUS = 0x28;
-constexpr std::uint32_t SHADOW_T_ADJ_NS = 0x2C;
-constexpr std::uint32_t ERR_INFO = 0x30;
-constexpr std::uint32_t MAP_SIZE = 0x34;  // first unmapped offset
-}  // namespace reg
-
-// Bit fields.
-namespace bits {
-constexpr std::uint32_t CTRL_RUN = 1u << 0;
-constexpr std::uint32_t CTRL_IRQ_EN = 1u << 1;
-constexpr std::uint32_t CTRL_LINEAR_TEST_MODE = 1u << 2;
-constexpr std::uint32_t CTRL_CLEAR_ERR = 1u << 3;  // write-only, self-clearing, reads 0
-constexpr std::uint32_t CTRL_WRITABLE = CTRL_RUN | CTRL_IRQ_EN | CTRL_LINEAR_TEST_MODE | CTRL_CLEAR_ERR;
-constexpr std::uint32_t STATUS_BUSY = 1u << 0;
-constexpr std::uint32_t STATUS_ERR_RANGE = 1u << 1;
-constexpr std::uint32_t STATUS_ERR_CONSISTENCY = 1u << 2;
-constexpr std::uint32_t IRQ_FRAME_DONE = 1u << 0;
-constexpr std::uint32_t IRQ_WRITABLE = IRQ_FRAME_DONE;
-}  // namespace bits
-
-constexpr std::uint32_t ID_VALUE = 0x53454844;       // 'SEHD'
-constexpr std::uint32_t VERSION_VALUE = 0x00010000;  // 1.0.0 (major.minor16)
-constexpr std::uint32_t ERR_INFO_NONE = 0xFFFFFFFF;  // ERR_INFO when no write was refused
-
-enum class Access {
-    RO,    // read-only: a write gets TLM_COMMAND_ERROR_RESPONSE
-    RW,    // read/write; range-checked value or bit field
-    RW1C,  // read; writing 1 clears the bit
-};
-const char* to_string(Access a);
-
-struct RegisterInfo {
-    std::uint32_t offset;
-    const char* name;
-    Access access;
-    // Reset value with prototype_frame_settings(); registers marked reset_from_settings take
-    // theirs from the constructor's FrameSettings instead (T_* in ns, CTRL bit 2).
-    std::uint32_t reset;
-    bool reset_from_settings;
-    const char* unit;   // "ns", "frames", "bits", "byte offset", "-"
-    // RW value registers: accepted range [min, max]. Bit-field registers (CTRL, IRQ_STATUS):
-    // min = 0, max = the mask of writable bits (a write with any other bit set is refused).
-    std::uint32_t min;
-    std::uint32_t max;
-    bool is_bitfield;
-    const char* range_text;  // as printed in the documentation
-    const char* description;
-};
 
 // Host link of the prototype's test board (FPGA <-> PC), used by the sequencer for frame
 // transfers and by the tuner for register writes. Estimates (the paper gives no figures; its
@@ -147,30 +66,32 @@ public:
     // STATUS.ERR_CONSISTENCY, SC_REPORT_WARNING("sehdr/fpga/consistency", ...) naming the
     // registers and values, and returns the previous shadow.
     FrameSettings latch_shadow(std::uint64_t readout_time_ps);
-    const FrameSettings& shadow() const { return shadow_; }
-    const FrameSettings& live() const { return live_; }
+    const FrameSettings& shadow() const { return s_.shadow; }
+    const FrameSettings& live() const { return s_.live; }
 
     void frame_started();                         // STATUS.BUSY = 1
     void frame_done(std::uint64_t t_adj_used_ps);  // BUSY = 0, FRAME_COUNT++, LAST_T_ADJ, IRQ FRAME_DONE
     bool irq_pending() const;                     // IRQ_STATUS.FRAME_DONE && CTRL.IRQ_EN
     bool running() const;                         // CTRL.RUN
-    bool busy() const { return busy_; }
+    bool busy() const { return s_.busy; }
 
     // ---- observation (VCD, tests, host-side debug) ----
     std::uint64_t write_count() const { return write_count_; }      // applied bus writes
     std::uint64_t refused_count() const { return refused_count_; }  // accesses answered with an error
     std::uint64_t latch_count() const { return latch_count_; }      // successful shadow latches
-    std::uint64_t frame_count() const { return frame_count_; }      // FRAME_COUNT without 32-bit wrap
+    std::uint64_t frame_count() const { return s_.frame_count; }      // FRAME_COUNT without 32-bit wrap
     // Current value of the register at `offset` as a bus read would return it (no side
     // effects). Precondition: offset is a mapped, 4-byte aligned offset (else std::out_of_range).
     std::uint32_t peek(std::uint32_t offset) const;
     const std::string& name() const { return name_; }
 
     // ---- static description ----
-    static const std::vector<RegisterInfo>& map();
+    static const std::array<RegisterInfo, REGISTER_COUNT>& map() { return REGISTERS; }
     static const RegisterInfo* find(std::uint32_t offset);  // nullptr when unmapped/unaligned
     // The documented register table (Markdown) generated from map(); the doc embeds it verbatim.
     static std::string map_markdown();
+    // "0 .. 4000000000" (value registers), "bits 3:0; 31:4 reserved" (bit fields), "-" (RO).
+    static std::string range_text(const RegisterInfo& r);
     // Cross-register problems of `s` for a frame whose readout takes readout_time_ps; empty
     // when consistent. Each entry names the registers and values involved.
     static std::vector<std::string> consistency_problems(const FrameSettings& s,
@@ -178,20 +99,9 @@ public:
 
 private:
     void refuse(tlm::tlm_generic_payload& gp, tlm::tlm_response_status st, const char* why);
-    std::uint32_t read_value(std::uint32_t offset) const;
 
     std::string name_;
-    FrameSettings live_;
-    FrameSettings shadow_;
-    bool run_;
-    bool irq_en_;
-    bool busy_ = false;
-    bool err_range_ = false;
-    bool err_consistency_ = false;
-    std::uint32_t err_info_ = ERR_INFO_NONE;
-    std::uint32_t irq_status_ = 0;
-    std::uint32_t last_t_adj_ns_ = 0;
-    std::uint64_t frame_count_ = 0;
+    BankState s_;
     std::uint64_t write_count_ = 0;
     std::uint64_t refused_count_ = 0;
     std::uint64_t latch_count_ = 0;
