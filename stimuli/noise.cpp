@@ -9,10 +9,8 @@ namespace sehdr::stimuli::noise {
 double normal(std::uint64_t seed, std::uint64_t layer, std::int64_t a, std::int64_t b)
 {
     const std::uint64_t h = hash(seed, layer, static_cast<std::uint64_t>(a), static_cast<std::uint64_t>(b));
-    // u1 in (0, 1]: log(0) never happens.
-    const double u1 = 1.0 - to_unit(h);
-    const double u2 = to_unit(mix64(h));
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+    // One hash per variate: u1 in (0, 1] from it (log(0) never happens), u2 from it re-mixed.
+    return rng::box_muller(1.0 - to_unit(h), to_unit(mix64(h)));
 }
 
 namespace {

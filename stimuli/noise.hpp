@@ -2,13 +2,14 @@
 //
 // Every value is a pure function of (seed, layer, coordinates): no generator
 // state is carried between pixels, so planes are identical whatever the
-// thread count or evaluation order.  Only integer mixing and IEEE + - * /
-// sqrt are used for the uniform/value-noise parts, which are therefore
-// bit-identical across platforms; the Gaussian variates use std::log/std::cos
-// (Box-Muller), identical wherever the C library rounds them the same way
-// (glibc on x86-64 and aarch64 does).  std::normal_distribution is avoided on
-// purpose: its algorithm is implementation-defined.
+// thread count or evaluation order.  The bits come from the project's
+// counter-based generator (kernels/rng.hpp, keyed schedule with the layer as
+// stream); only integer mixing and IEEE + - * / sqrt are used for the
+// uniform/value-noise parts, which are therefore bit-identical across
+// platforms; the Gaussian variates use its Box-Muller sampler (std::log/std::cos).
 #pragma once
+
+#include "kernels/rng.hpp"
 
 #include <cstdint>
 
@@ -16,23 +17,15 @@
 
 namespace sehdr::stimuli::noise {
 
-// splitmix64 finalizer: a bijective 64-bit mix with full avalanche.
-constexpr std::uint64_t mix64(std::uint64_t x)
-{
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
+using rng::mix64;
+using rng::to_unit;  // 53 random bits to [0, 1): exact, no rounding, platform independent
 
+// 64 random bits of item (a, b) of a layer.
 constexpr std::uint64_t hash(std::uint64_t seed, std::uint64_t layer, std::uint64_t a = 0,
                              std::uint64_t b = 0)
 {
-    return mix64(mix64(mix64(seed ^ mix64(layer)) ^ a) ^ b);
+    return rng::CounterRng::keyed(seed, layer).bits(a, b);
 }
-
-// 53 random bits to [0, 1): exact, no rounding, platform independent.
-constexpr double to_unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
 
 // Uniform [0, 1) for one lattice point / one item of a layer.
 constexpr double uniform(std::uint64_t seed, std::uint64_t layer, std::int64_t a, std::int64_t b = 0)

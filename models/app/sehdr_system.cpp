@@ -78,16 +78,16 @@ sehdr_system::sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg,
     host.link_latency = sc_core::sc_time(cfg.host.link_latency_s, sc_core::SC_SEC);
     host.compute_time = sc_core::sc_time(cfg.host.compute_time_s, sc_core::SC_SEC);
 
+    // The C_a mismatch plane (mismatch.c_a_sigma_rel, mismatch.rc_seed), made once: the RC
+    // solver, charge injection and the noise model (the array's weighted mean) all use it.
+    const bool c_a_mismatch = cfg.core.effects.mismatch_enabled && cfg.rc.mismatch.c_a_sigma_rel > 0;
+    cv::Mat_<double> c_a_plane;
+    if (c_a_mismatch)
+        c_a_plane = rc::make_c_a_plane(cfg.core.array.width, cfg.core.array.height, cfg.core.pixel.c_a_f,
+                                       cfg.rc.mismatch.c_a_sigma_rel, cfg.rc.mismatch.seed);
     {
         // Finite switches, their mismatch and charge injection (docs/models/switch_network_rc.md).
-        // The C_a plane is rc::make_c_a_plane of mismatch.c_a_sigma_rel / mismatch.rc_seed, the
-        // same deterministic plane the noise model hands to the array for its weighted mean.
         const int w = cfg.core.array.width, h = cfg.core.array.height;
-        const bool c_a_mismatch = cfg.core.effects.mismatch_enabled && cfg.rc.mismatch.c_a_sigma_rel > 0;
-        cv::Mat_<double> c_a_plane;
-        if (c_a_mismatch)
-            c_a_plane = rc::make_c_a_plane(w, h, cfg.core.pixel.c_a_f, cfg.rc.mismatch.c_a_sigma_rel,
-                                           cfg.rc.mismatch.seed);
         if (cfg.core.switches.model == "rc" && cfg.core.effects.mismatch_enabled) {
             auto rc = std::make_shared<rc::MismatchedRcRedistributor>(
                 c_a_mismatch ? c_a_plane : cv::Mat_<double>(h, w, cfg.core.pixel.c_a_f),
@@ -108,11 +108,7 @@ sehdr_system::sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg,
     }
     if (cfg.core.effects.noise_enabled || cfg.core.effects.mismatch_enabled) {
         // Noise and mismatch (models/noise); C_a mismatch shares the rc area's keys and plane.
-        cv::Mat_<double> c_a;
-        if (cfg.core.effects.mismatch_enabled && cfg.rc.mismatch.c_a_sigma_rel > 0)
-            c_a = rc::make_c_a_plane(cfg.core.array.width, cfg.core.array.height, cfg.core.pixel.c_a_f,
-                                     cfg.rc.mismatch.c_a_sigma_rel, cfg.rc.mismatch.seed);
-        auto nm = std::make_shared<noise::NoiseModel>(cfg.core, cfg.noise, c_a);
+        auto nm = std::make_shared<noise::NoiseModel>(cfg.core, cfg.noise, c_a_plane);
         chip.effects_for_frame = [nm](std::int64_t frame) { return nm->frame(frame); };
     }
     chip.rc_transient_samples = cfg.core.switches.model == "rc" ? cfg.core.output.vcd_rc_samples : 0;

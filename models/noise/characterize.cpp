@@ -7,7 +7,6 @@
 #include "app/subprocess.hpp"
 #include "config/param_registry.hpp"
 #include "kernels/adc.hpp"
-#include "noise/counter_rng.hpp"
 #include "noise/emva_analysis.hpp"
 #include "noise/emva_quantization.hpp"
 #include "sc/fpga_register_bank.hpp"

@@ -1,6 +1,6 @@
 #include "noise/noise_model.hpp"
 
-#include "noise/counter_rng.hpp"
+#include "kernels/rng.hpp"
 
 #include <tbb/parallel_for.h>
 
@@ -10,6 +10,9 @@
 namespace sehdr::noise {
 
 namespace {
+
+using rng::CounterRng;
+using rng::Stream;
 
 // Fills a plane from f(index) in parallel; every value depends on its index only.
 template <class F>
@@ -27,11 +30,11 @@ cv::Mat_<double> fill(int w, int h, F f)
 
 // Dark-current pattern: log-normal with relative sigma `dsnu` (mean 1), times
 // 1 + Exp(hot_scale) for a hot pixel (probability hot_fraction).
-cv::Mat_<double> dark_pattern(int w, int h, const MismatchConfig& m, std::uint64_t s_ln, std::uint64_t s_sel,
-                              std::uint64_t s_hot)
+cv::Mat_<double> dark_pattern(int w, int h, const MismatchConfig& m, Stream s_ln, Stream s_sel, Stream s_hot)
 {
     const double sl = std::sqrt(std::log1p(m.dsnu * m.dsnu));
-    const Counter ln(m.seed, s_ln), sel(m.seed, s_sel), hot(m.seed, s_hot);
+    const auto ln = CounterRng::per_frame(m.seed, s_ln), sel = CounterRng::per_frame(m.seed, s_sel),
+               hot = CounterRng::per_frame(m.seed, s_hot);
     return fill(w, h, [&](std::uint64_t i, int, int) {
         double v = m.dsnu > 0 ? std::exp(sl * ln.normal(i) - 0.5 * sl * sl) : 1.0;
         if (m.hot_fraction > 0 && sel.uniform(i, 0) < m.hot_fraction) v *= 1.0 - m.hot_scale * std::log(hot.uniform(i, 0));
@@ -58,15 +61,15 @@ NoiseModel::NoiseModel(const config::CoreConfig& core, const NoiseConfig& cfg, c
     if (mismatch_on_) {
         if (!c_a_plane.empty()) c_a_ = c_a_plane;
         if (m.prnu > 0) {
-            const Counter c(m.seed, s_prnu);
+            const auto c = CounterRng::per_frame(m.seed, Stream::prnu);
             prnu_ = fill(w_, h_, [&](std::uint64_t i, int, int) { return std::max(1.0 + m.prnu * c.normal(i), 0.0); });
         }
         if (m.ratio_sigma > 0) {
-            const Counter c(m.seed, s_ratio);
+            const auto c = CounterRng::per_frame(m.seed, Stream::ratio);
             ratio_ = fill(w_, h_, [&](std::uint64_t i, int, int) { return std::max(1.0 + m.ratio_sigma * c.normal(i), 0.0); });
         }
         if (m.threshold_sigma_v > 0) {
-            const Counter c(m.seed, s_vth);
+            const auto c = CounterRng::per_frame(m.seed, Stream::vth);
             vth_fpn_ = fill(w_, h_, [&](std::uint64_t i, int, int) { return m.threshold_sigma_v * c.normal(i); });
         }
     }
@@ -79,8 +82,8 @@ NoiseModel::NoiseModel(const config::CoreConfig& core, const NoiseConfig& cfg, c
         // only dark_px is given: both planes are always given together.
         if (dark_large_a_ > 0 || dark_small_a_ > 0) {
             if (pattern) {
-                dark_px_ = dark_pattern(w_, h_, m, s_dark_px, s_hot_px_sel, s_hot_px) * dark_large_a_;
-                dark_a_ = dark_pattern(w_, h_, m, s_dark_a, s_hot_a_sel, s_hot_a) * dark_small_a_;
+                dark_px_ = dark_pattern(w_, h_, m, Stream::dark_px, Stream::hot_px_sel, Stream::hot_px) * dark_large_a_;
+                dark_a_ = dark_pattern(w_, h_, m, Stream::dark_a, Stream::hot_a_sel, Stream::hot_a) * dark_small_a_;
             } else {
                 dark_px_ = cv::Mat_<double>(h_, w_, dark_large_a_);
                 dark_a_ = cv::Mat_<double>(h_, w_, dark_small_a_);
@@ -119,7 +122,7 @@ sc::FrameEffects NoiseModel::frame(std::int64_t frame) const
     const double kt = kBoltzmann_J_per_K * n.temperature_k;
 
     if (n.reset_ktc && kt > 0) {
-        const Counter cva(seed, s_rst_va, fr), cpx(seed, s_rst_vpx, fr);
+        const auto cva = CounterRng::per_frame(seed, Stream::rst_va, fr), cpx = CounterRng::per_frame(seed, Stream::rst_vpx, fr);
         fx.va_reset_noise_v = fill(w_, h_, [&](std::uint64_t i, int y, int x) { return std::sqrt(kt / ca(y, x)) * cva.normal(i); });
         const double s = std::sqrt(kt / c_px_f_);
         fx.vpx_reset_noise_v = fill(w_, h_, [&](std::uint64_t i, int, int) { return s * cpx.normal(i); });
@@ -127,7 +130,7 @@ sc::FrameEffects NoiseModel::frame(std::int64_t frame) const
     if (n.va_shot) {
         // Threshold jitter equivalent to the Poisson spread of the charge Va
         // collects from Vrst to its threshold (one draw per pixel and frame).
-        const Counter c(seed, s_va_shot, fr);
+        const auto c = CounterRng::per_frame(seed, Stream::va_shot, fr);
         const cv::Mat_<double> fpn = vth_fpn_;
         const double vth0 = vth_uniform_v_;
         fx.vth_offset_v = fill(w_, h_, [&](std::uint64_t i, int y, int x) {
@@ -140,7 +143,7 @@ sc::FrameEffects NoiseModel::frame(std::int64_t frame) const
         const int w = w_, h = h_;
         fx.at_pulse_end = [=](cv::Mat_<double>& va) {
             // Stream per (frame, pulse): draws of pulse k never repeat those of pulse j.
-            const Counter c(seed, s_pulse_va ^ mix64(++*pulse), fr);
+            const auto c = CounterRng::per_frame(seed, rng::id(Stream::pulse_va) ^ rng::mix64(++*pulse), fr);
             tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& r) {
                 for (int y = r.begin(); y != r.end(); ++y)
                     for (int x = 0; x < w; ++x)
@@ -151,7 +154,7 @@ sc::FrameEffects NoiseModel::frame(std::int64_t frame) const
     if (n.photon_shot || n.read_sigma_v > 0) {
         const bool shot = n.photon_shot;
         const double read = n.read_sigma_v, cpx = c_px_f_, delay = delay_s_;
-        const Counter cs(seed, s_shot_px, fr), cr(seed, s_read, fr);
+        const auto cs = CounterRng::per_frame(seed, Stream::shot_px, fr), cr = CounterRng::per_frame(seed, Stream::read, fr);
         const int w = w_, h = h_;
         fx.at_readout = [=](cv::Mat_<double>& vpx, const cv::Mat_<double>& q_s, const cv::Mat_<double>& i_px) {
             const double e_per_v = cpx / kElementaryCharge_C;

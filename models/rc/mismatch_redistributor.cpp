@@ -2,7 +2,7 @@
 
 #include "rc/cram14.hpp"
 #include "rc/rc_redistributor.hpp"  // plane_hash
-#include "rc/seeded_normal.hpp"
+#include "kernels/rng.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,10 +17,11 @@ cv::Mat_<double> make_c_a_plane(int w, int h, double c_a_f, double sigma_rel, st
 {
     if (w < 1 || h < 1 || !(c_a_f > 0.0) || !(sigma_rel >= 0.0))
         throw std::invalid_argument("make_c_a_plane: bad size, C_a or sigma");
+    const auto g = rng::CounterRng::keyed(seed, rng::Stream::c_a);
     cv::Mat_<double> c(h, w);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const double n = standard_normal(seed, Stream::c_a, static_cast<std::uint64_t>(y) * w + x);
+            const double n = g.normal(static_cast<std::uint64_t>(y) * w + x);
             c(y, x) = c_a_f * std::max(1.0 + sigma_rel * n, 0.1);
         }
     return c;
@@ -34,16 +35,16 @@ SwitchConductances make_conductances(int w, int h, double r_on_ohm, double sigma
     SwitchConductances g;
     g.right_s.create(h, std::max(w - 1, 0));
     g.down_s.create(std::max(h - 1, 0), w);
+    const auto right = rng::CounterRng::keyed(seed, rng::Stream::r_on_right);
+    const auto down = rng::CounterRng::keyed(seed, rng::Stream::r_on_down);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x + 1 < w; ++x) {
-            const double n = standard_normal(seed, Stream::r_on_right,
-                                             static_cast<std::uint64_t>(y) * (w - 1) + x);
+            const double n = right.normal(static_cast<std::uint64_t>(y) * (w - 1) + x);
             g.right_s(y, x) = 1.0 / (r_on_ohm * std::max(1.0 + sigma_rel * n, 0.1));
         }
     for (int y = 0; y + 1 < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const double n =
-                standard_normal(seed, Stream::r_on_down, static_cast<std::uint64_t>(y) * w + x);
+            const double n = down.normal(static_cast<std::uint64_t>(y) * w + x);
             g.down_s(y, x) = 1.0 / (r_on_ohm * std::max(1.0 + sigma_rel * n, 0.1));
         }
     return g;

@@ -3,7 +3,7 @@
 #include "app/full_config.hpp"
 #include "config/param_registry.hpp"
 #include "noise/characterize.hpp"
-#include "noise/counter_rng.hpp"
+#include "kernels/rng.hpp"
 #include "noise/noise_model.hpp"
 
 #include "noise_test_support.hpp"
@@ -51,7 +51,7 @@ std::string error_of(const std::function<void()>& f)
 TEST_CASE("Poisson generator has mean and variance mu at small and large means", "[noise][rng]")
 {
     for (double mu : {0.7, 6.5, 42.0, 1.9e5}) {
-        const noise::Counter c(3, 99, 1);
+        const auto c = rng::CounterRng::per_frame(3, 99, 1);
         const int n = 200000;
         double s = 0, s2 = 0;
         for (int i = 0; i < n; ++i) {
@@ -69,7 +69,8 @@ TEST_CASE("Poisson generator has mean and variance mu at small and large means",
 
 TEST_CASE("normal generator: mean 0 and variance 1 and deterministic per counter", "[noise][rng]")
 {
-    const noise::Counter c(1, 2, 3), d(1, 2, 3), e(1, 2, 4);
+    const auto c = rng::CounterRng::per_frame(1, 2, 3), d = rng::CounterRng::per_frame(1, 2, 3),
+               e = rng::CounterRng::per_frame(1, 2, 4);
     double s = 0, s2 = 0;
     const int n = 200000;
     for (int i = 0; i < n; ++i) {
