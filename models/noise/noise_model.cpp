@@ -92,11 +92,6 @@ NoiseModel::NoiseModel(const config::CoreConfig& core, const NoiseConfig& cfg, c
     }
 }
 
-double NoiseModel::ktc_sigma_v(double c_f) const
-{
-    return std::sqrt(kBoltzmann_J_per_K * cfg_.noise.temperature_k / c_f);
-}
-
 double NoiseModel::va_shot_sigma_v(double vth_v, double c_a_f) const
 {
     return std::sqrt(kElementaryCharge_C * std::max(v_reset_v_ - vth_v, 0.0) / c_a_f);

@@ -26,8 +26,6 @@ public:
     // from mismatch.c_a_sigma_rel / mismatch.rc_seed), else empty.
     NoiseModel(const config::CoreConfig& core, const NoiseConfig& cfg, cv::Mat_<double> c_a_plane = {});
 
-    bool noise_on() const { return noise_on_; }
-    bool mismatch_on() const { return mismatch_on_; }
     bool active() const { return noise_on_ || mismatch_on_; }
 
     // Everything the array applies to frame `frame` (>= 0).
@@ -41,13 +39,10 @@ public:
     const cv::Mat_<double>& dark_a_a() const { return dark_a_; }
     const cv::Mat_<double>& c_a_f() const { return c_a_; }
 
-    // Derived figures (for the docs, the testbench and tests).
-    double ktc_sigma_v(double c_f) const;          // sqrt(kT/C) at noise.temperature
-    double dark_large_a() const { return dark_large_a_; }  // mean at noise.temperature
-    double dark_small_a() const { return dark_small_a_; }
+private:
+    // Threshold jitter (V) of the Va shot noise for a pixel of threshold vth_v and C_a c_a_f.
     double va_shot_sigma_v(double vth_v, double c_a_f) const;
 
-private:
     int w_, h_;
     NoiseConfig cfg_;
     double v_reset_v_, vth_uniform_v_, c_px_f_, c_a_uniform_f_, delay_s_;

@@ -6,11 +6,9 @@ add_library(sehdr_rc STATIC
   rc_redistributor.cpp
   mismatch_redistributor.cpp
   charge_injection.cpp
-  pulse_buffer.cpp
   step_response.cpp
   redistribution_testbench.cpp
   rc_config.cpp
-  tone_curve_metric.cpp
 )
 target_include_directories(sehdr_rc PUBLIC ${CMAKE_SOURCE_DIR}/models)
 target_link_libraries(sehdr_rc PUBLIC opencv_core sehdr_config PRIVATE fmt::fmt nlohmann_json::nlohmann_json)

@@ -87,10 +87,6 @@ public:
     int height() const { return basis_.height(); }
     bool last_pulse_took_cheap_path() const { return cheap_; }
 
-    // Forget the cached slew transform (never needed for correctness: the
-    // content hash catches any change).
-    void invalidate_slew_cache() { slew_valid_ = false; }
-
 private:
     void set_duration(double t_s);
     void update_slew(const cv::Mat_<double>& slew);

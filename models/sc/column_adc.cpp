@@ -41,7 +41,6 @@ void column_adc::readout_thread()
                                 fmt::format("row {} refused by the FPGA: {}", r, gp.get_response_string())
                                     .c_str());
             sc_core::wait(delay);
-            ++rows_sent_;
         }
     }
 }

@@ -26,7 +26,6 @@ public:
     // Converts the frame and starts sending its rows.
     void start_readout(const cv::Mat_<double>& vpx_v);
     const cv::Mat& codes() const { return codes_; }
-    std::int64_t rows_sent() const { return rows_sent_; }
 
 private:
     void readout_thread();
@@ -34,7 +33,6 @@ private:
     cv::Mat sending_;
     sc_core::sc_event start_;
     tlm::tlm_generic_payload gp_;  // reused for every row
-    std::int64_t rows_sent_ = 0;
 };
 
 }  // namespace sehdr::sc

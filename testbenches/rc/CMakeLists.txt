@@ -10,11 +10,12 @@ sehdr_add_test(test_rc
     test_rc_testbench.cpp
     test_rc_config.cpp
     test_rc_tone_metric.cpp
+    tone_curve_metric.cpp
   LIBS sehdr_rc)
 
 # The RC model through the full SystemC system (one simulation per TEST_CASE).
 sehdr_add_test(test_rc_system
-  SOURCES ${CMAKE_SOURCE_DIR}/testbenches/system/system_harness.cpp test_rc_system.cpp
+  SOURCES ${CMAKE_SOURCE_DIR}/testbenches/system/system_harness.cpp test_rc_system.cpp tone_curve_metric.cpp
   LIBS sehdr_app)
 target_include_directories(test_rc_system PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/system)
 

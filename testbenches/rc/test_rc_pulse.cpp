@@ -1,7 +1,7 @@
 // One pulse of the uniform RC network: against explicit Euler on the node
 // equations (with photocurrents), conservation, the long-pulse limit and the
-// cheap path, rails, and the slew cache.
-#include "rc/pulse_buffer.hpp"
+// cheap path, rails, and the slew cache; and the error of estimating a buffer's on-time
+// inside a pulse from the Va values at its edges.
 #include "rc/rc_redistributor.hpp"
 #include "rc_test_support.hpp"
 
@@ -15,6 +15,20 @@ using namespace sehdr::rc::testing;
 namespace {
 const double kR = 10e3, kC = 20e-15, kRC = kR * kC;
 double g_uniform(int, int, int, int) { return 1.0 / kR; }
+
+// Integration time (s) of the large photodiode during one pulse, estimated from the Va values
+// at the two pulse edges: both above the threshold -> t_pw; both below -> 0; one crossing ->
+// the crossing time of a straight Va segment. The true on-time also lies in [0, t_pw], so the
+// error is at most t_pw per pulse (b_i·t_pw on Vpx): the design bound of
+// docs/models/switch_network_rc.md, which the last test shows is reached in practice.
+double pulse_integration_time_s(double va_start_v, double va_end_v, double vth_v, double pulse_width_s)
+{
+    const bool on0 = va_start_v > vth_v, on1 = va_end_v > vth_v;
+    if (on0 && on1) return pulse_width_s;
+    if (!on0 && !on1) return 0.0;
+    const double f = (va_start_v - vth_v) / (va_start_v - va_end_v);  // in (0, 1]
+    return on0 ? f * pulse_width_s : (1.0 - f) * pulse_width_s;
+}
 }  // namespace
 
 TEST_CASE("DCT pulse equals explicit Euler (Richardson-extrapolated) with photocurrents on even and odd grids")

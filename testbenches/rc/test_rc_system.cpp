@@ -7,9 +7,9 @@
 // With ideal (or complete) redistribution the tone curve is global and those
 // pixels end at the same Vpx; with an incomplete one they do not.
 #include "system_harness.hpp"
+#include "tone_curve_metric.hpp"
 
 #include "rc/rc_redistributor.hpp"
-#include "rc/tone_curve_metric.hpp"
 #include "sc/photodiode_array.hpp"
 
 #include "app/rc_solver.hpp"
@@ -84,7 +84,7 @@ TEST_CASE("non-globality falls as the pulse width grows and vanishes for a compl
     const auto I = half_lit_scene();
     const double t_adj = 5.6e-3;
     const auto ideal = closed_form_for(scene_config(t_adj, 1e-6), I, t_adj).vpx_v;
-    const auto m_ideal = rc::tone_curve_nonglobality(ideal, I);
+    const auto m_ideal = rc::testing::tone_curve_nonglobality(ideal, I);
     CHECK(m_ideal.rms == 0.0);  // ideal switches: a global tone curve, exactly
     // Floor: the quasi-static pattern the photocurrents hold up across the
     // finite switches (amplitude P) stays however long the pulse.
@@ -95,7 +95,7 @@ TEST_CASE("non-globality falls as the pulse width grows and vanishes for a compl
     for (double pw : {0.5e-6, 1e-6, 2e-6, 5e-6, 10.6e-6, 30e-6, 100e-6}) {
         const auto cfg = scene_config(t_adj, pw);
         const auto vpx = array_frame("a" + std::to_string(i++), cfg, I);
-        const auto m = rc::tone_curve_nonglobality(vpx, I);
+        const auto m = rc::testing::tone_curve_nonglobality(vpx, I);
         std::cout << "pulse " << pw * 1e6 << " us: rms " << m.rms * 1e3 << " mV (" << m.rms / kLsb
                   << " LSB), max spread " << m.max_spread * 1e3 << " mV\n";
         CHECK((m.rms < prev || m.rms < P));
@@ -113,7 +113,7 @@ TEST_CASE("RC with a short pulse through the SystemC model: the tone curve is no
     const auto direct = array_frame("direct", cfg, I);  // before elaboration ends
     const auto run = run_system(cfg, I, 1);
     REQUIRE(run.frames.size() >= 1);
-    const auto m = rc::tone_curve_nonglobality(run.frames[0].vpx_v, I);
+    const auto m = rc::testing::tone_curve_nonglobality(run.frames[0].vpx_v, I);
     std::cout << "SystemC, 1 us pulse: rms " << m.rms * 1e3 << " mV (" << m.rms / kLsb << " LSB), max spread "
               << m.max_spread / kLsb << " LSB\n";
     CHECK(m.rms > 5 * kLsb);
@@ -154,7 +154,7 @@ TEST_CASE("RC with a long pulse through the SystemC model equals the ideal model
               << " mV, worst fraction of the bound " << worst_ratio << "\n";
     CHECK(worst_ratio <= 1.0);
     CHECK(worst_dv < kLsb);  // in practice well inside one LSB
-    const auto m = rc::tone_curve_nonglobality(run.frames[0].vpx_v, I);
+    const auto m = rc::testing::tone_curve_nonglobality(run.frames[0].vpx_v, I);
     CHECK(m.max_spread < 0.5 * kLsb);
 }
 

@@ -2,13 +2,14 @@
 // and the settle time the SystemC wiring uses to end a pulse's RC transient.
 #include "rc/mismatch_redistributor.hpp"
 #include "rc/rc_redistributor.hpp"
-#include "rc/tone_curve_metric.hpp"
+#include "tone_curve_metric.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
 using namespace sehdr::rc;
+using namespace sehdr::rc::testing;
 
 namespace {
 cv::Mat_<double> levels_plane(int w, int h)

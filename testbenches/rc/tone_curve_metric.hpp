@@ -1,5 +1,6 @@
 // "The tone curve stops being global": a metric for the image-level effect of
-// an incomplete charge redistribution (issue 5, item 6).
+// an incomplete charge redistribution (docs/models/switch_network_rc.md §7b). Test
+// support: the RC tests (test_rc, test_rc_system) assert with it; no application uses it.
 //
 // With complete redistribution and no mismatch, a pixel's output depends only
 // on its own photocurrent (a global tone curve F(I), docs/design.md §2).  An
@@ -15,7 +16,7 @@
 
 #include <cstdint>
 
-namespace sehdr::rc {
+namespace sehdr::rc::testing {
 
 struct ToneCurveNonglobality {
     double rms = 0.0;          // sqrt(mean over grouped pixels of (value − group mean)²)
@@ -36,4 +37,4 @@ ToneCurveNonglobality tone_curve_nonglobality(const cv::Mat_<double>& values,
                                               const cv::Mat_<double>& photocurrent_a,
                                               double rel_tol = 1e-9);
 
-}  // namespace sehdr::rc
+}  // namespace sehdr::rc::testing

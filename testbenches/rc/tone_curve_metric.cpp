@@ -1,4 +1,4 @@
-#include "rc/tone_curve_metric.hpp"
+#include "tone_curve_metric.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace sehdr::rc {
+namespace sehdr::rc::testing {
 
 ToneCurveNonglobality tone_curve_nonglobality(const cv::Mat_<double>& values,
                                               const cv::Mat_<double>& photocurrent_a, double rel_tol)
@@ -54,4 +54,4 @@ ToneCurveNonglobality tone_curve_nonglobality(const cv::Mat_<double>& values,
     return r;
 }
 
-}  // namespace sehdr::rc
+}  // namespace sehdr::rc::testing
