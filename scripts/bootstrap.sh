@@ -14,6 +14,7 @@ packages=(build-essential cmake pkg-config libsystemc-dev libopencv-dev libopenc
           libbenchmark-dev python3-numpy python3-matplotlib gtkwave
           python3-scipy python3-opencv ngspice parallel slurm-wlm munge chromium xvfb
           clang libclang-rt-14-dev)
+packages+=(clang-format clang-tidy iwyu)  # tidy: scripts/lint.sh (format check, clang-tidy, include-what-you-use)
 packages+=(python3-lxml python3-pil)  # EMVA 1288: the reference implementation run by testbenches/noise (its process module)
 missing=()
 for p in "${packages[@]}"; do

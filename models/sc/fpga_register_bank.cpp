@@ -81,7 +81,7 @@ std::string RegisterBank::range_text(const RegisterInfo& r)
     int n = 0;
     while (n < 32 && (r.max >> n) & 1u) ++n;
     if ((n < 32 ? r.max >> n : 0u) != 0) return fmt::format("mask 0x{:08X}", r.max);
-    const std::string used = n == 1 ? "bit 0" : fmt::format("bits {}:0", n - 1);
+    std::string used = n == 1 ? "bit 0" : fmt::format("bits {}:0", n - 1);
     if (n == 32) return used;
     return n == 31 ? fmt::format("{}; 31 reserved", used) : fmt::format("{}; 31:{} reserved", used, n);
 }
@@ -105,8 +105,8 @@ std::vector<std::string> RegisterBank::consistency_problems(const FrameSettings&
                                                             std::uint64_t readout_time_ps)
 {
     std::vector<std::string> p;
-    if (s.t_max_ps == 0) p.push_back("T_MAX_NS = 0 ns (must be > 0)");
-    if (s.pulse_width_ps == 0) p.push_back("PULSE_WIDTH_NS = 0 ns (must be > 0)");
+    if (s.t_max_ps == 0) p.emplace_back("T_MAX_NS = 0 ns (must be > 0)");
+    if (s.pulse_width_ps == 0) p.emplace_back("PULSE_WIDTH_NS = 0 ns (must be > 0)");
     if (s.t_adj_ps > 0 && s.pulse_width_ps >= s.t_adj_ps)
         p.push_back(fmt::format("PULSE_WIDTH_NS = {} is not < T_ADJ_NS = {} (required when T_ADJ_NS > 0)",
                                 ns_text(s.pulse_width_ps), ns_text(s.t_adj_ps)));

@@ -30,9 +30,8 @@ struct FrameSettings {
 
     constexpr bool operator==(const FrameSettings& o) const
     {
-        return t_adj_ps == o.t_adj_ps && t_max_ps == o.t_max_ps &&
-               pulse_width_ps == o.pulse_width_ps && frame_period_ps == o.frame_period_ps &&
-               linear_test_mode == o.linear_test_mode;
+        return t_adj_ps == o.t_adj_ps && t_max_ps == o.t_max_ps && pulse_width_ps == o.pulse_width_ps &&
+               frame_period_ps == o.frame_period_ps && linear_test_mode == o.linear_test_mode;
     }
     constexpr bool operator!=(const FrameSettings& o) const { return !(*this == o); }
 };
@@ -134,8 +133,18 @@ struct RegisterInfo {
     // Reset value with prototype_frame_settings() (the documented column).
     std::uint32_t reset = 0;
 
-    constexpr RegisterInfo with_access(Access a) const { auto r = *this; r.access = a; return r; }
-    constexpr RegisterInfo with_unit(const char* u) const { auto r = *this; r.unit = u; return r; }
+    constexpr RegisterInfo with_access(Access a) const
+    {
+        auto r = *this;
+        r.access = a;
+        return r;
+    }
+    constexpr RegisterInfo with_unit(const char* u) const
+    {
+        auto r = *this;
+        r.unit = u;
+        return r;
+    }
     constexpr RegisterInfo value_range(std::uint32_t lo, std::uint32_t hi) const
     {
         auto r = *this;
@@ -151,7 +160,12 @@ struct RegisterInfo {
         r.max = writable_mask;
         return r;
     }
-    constexpr RegisterInfo from_settings() const { auto r = *this; r.reset_from_settings = true; return r; }
+    constexpr RegisterInfo from_settings() const
+    {
+        auto r = *this;
+        r.reset_from_settings = true;
+        return r;
+    }
     constexpr RegisterInfo reads(std::uint32_t (*f)(const BankState&)) const
     {
         auto r = *this;
@@ -159,14 +173,24 @@ struct RegisterInfo {
         r.reset = f(BankState::at_reset(prototype_frame_settings()));
         return r;
     }
-    constexpr RegisterInfo writes(void (*f)(BankState&, std::uint32_t)) const { auto r = *this; r.write = f; return r; }
+    constexpr RegisterInfo writes(void (*f)(BankState&, std::uint32_t)) const
+    {
+        auto r = *this;
+        r.write = f;
+        return r;
+    }
     constexpr RegisterInfo mirrors(std::uint64_t FrameSettings::*field) const
     {
         auto r = *this;
         r.settings_ps = field;
         return r;
     }
-    constexpr RegisterInfo doc(const char* text) const { auto r = *this; r.description = text; return r; }
+    constexpr RegisterInfo doc(const char* text) const
+    {
+        auto r = *this;
+        r.description = text;
+        return r;
+    }
 };
 
 namespace detail {

@@ -104,7 +104,8 @@ TEST_CASE("rng: a value is a pure function of its counter, whatever the evaluati
     for (std::uint64_t i = 0; i < 1000; ++i) forward.push_back(a.normal(i, i % 3));
     for (std::uint64_t i = 1000; i-- > 0;) backward[i] = CounterRng::per_frame(11, Stream::read, 4).normal(i, i % 3);
     CHECK(forward == backward);
-    CHECK(CounterRng::keyed(3, Stream::r_on_down).uniform(77, 1) == CounterRng::keyed(3, Stream::r_on_down).uniform(77, 1));
+    CHECK(CounterRng::keyed(3, Stream::r_on_down).uniform(77, 1) ==
+          CounterRng::keyed(3, Stream::r_on_down).uniform(77, 1));
 }
 
 TEST_CASE("rng: uniforms lie in [0, 1) and (0, 1] with mean 1/2 and variance 1/12", "[kernels][rng]")
@@ -148,12 +149,16 @@ TEST_CASE("rng: streams, neighbouring indices, draws and frames are uncorrelated
     CHECK(std::fabs(correlation([&](auto i) { return c.normal(i); }, [&](auto i) { return d.normal(i); })) < kCorrTol);
     CHECK(std::fabs(correlation([&](auto i) { return a.normal(i); }, [&](auto i) { return c.normal(i); })) < kCorrTol);
     // Neighbouring pixels (index i and i + 1), successive draws of one index, successive frames.
-    CHECK(std::fabs(correlation([&](auto i) { return a.normal(i); }, [&](auto i) { return a.normal(i + 1); })) < kCorrTol);
-    CHECK(std::fabs(correlation([&](auto i) { return a.normal(i, 0); }, [&](auto i) { return a.normal(i, 1); })) < kCorrTol);
-    CHECK(std::fabs(correlation([&](auto i) { return f1.normal(i); }, [&](auto i) { return f2.normal(i); })) < kCorrTol);
+    CHECK(std::fabs(correlation([&](auto i) { return a.normal(i); }, [&](auto i) { return a.normal(i + 1); })) <
+          kCorrTol);
+    CHECK(std::fabs(correlation([&](auto i) { return a.normal(i, 0); }, [&](auto i) { return a.normal(i, 1); })) <
+          kCorrTol);
+    CHECK(std::fabs(correlation([&](auto i) { return f1.normal(i); }, [&](auto i) { return f2.normal(i); })) <
+          kCorrTol);
     // Seeds next to each other.
     const auto s1 = CounterRng::keyed(100, Stream::c_a), s2 = CounterRng::keyed(101, Stream::c_a);
-    CHECK(std::fabs(correlation([&](auto i) { return s1.normal(i); }, [&](auto i) { return s2.normal(i); })) < kCorrTol);
+    CHECK(std::fabs(correlation([&](auto i) { return s1.normal(i); }, [&](auto i) { return s2.normal(i); })) <
+          kCorrTol);
     // The two uniforms feeding one normal: u(2k) and u(2k + 1).
     CHECK(std::fabs(correlation([&](auto i) { return a.uniform(i, 0); }, [&](auto i) { return a.uniform(i, 1); })) <
           kCorrTol);
