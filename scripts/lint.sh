@@ -52,13 +52,14 @@ if [[ $mode == format || $mode == fix || $mode == all ]]; then
         "$fmt" -i --style=file "${list[@]}"
         exit 0
     fi
-    bad=0
-    for f in "${list[@]}"; do
-        if ! "$fmt" --style=file --dry-run --Werror "$f" >/dev/null 2>&1; then
-            echo "format: $f differs from .clang-format (scripts/lint.sh --fix-format $f)"
-            bad=$((bad + 1))
-        fi
+    # One clang-format process for all files (a process per file costs minutes on a busy
+    # machine); every violation line starts with the file name.
+    mapfile -t badfiles < <("$fmt" --style=file --dry-run --Werror "${list[@]}" 2>&1 |
+        sed -n 's/^\(.*\):[0-9]*:[0-9]*: error: code should be clang-formatted.*/\1/p' | sort -u)
+    for f in "${badfiles[@]}"; do
+        echo "format: $f differs from .clang-format (scripts/lint.sh --fix-format $f)"
     done
+    bad=${#badfiles[@]}
     echo "format: ${#list[@]} files checked, $bad not formatted"
     [[ $bad -eq 0 ]] || status=1
 fi
