@@ -76,35 +76,32 @@ sehdr_system::sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg,
     host.link_latency = sc_core::sc_time(cfg.host.link_latency_s, sc_core::SC_SEC);
     host.compute_time = sc_core::sc_time(cfg.host.compute_time_s, sc_core::SC_SEC);
 
+    // The C_a mismatch plane (mismatch.c_a_sigma_rel, mismatch.rc_seed), made once on the pixel
+    // architecture's node grid: the RC solver, charge injection and the noise model (the array's
+    // weighted mean) all use it.
+    const auto& arch = chip.array.architecture();
+    const int node_w = arch.node_width(), node_h = arch.node_height();
+    const bool c_a_mismatch = cfg.core.effects.mismatch_enabled && cfg.rc.mismatch.c_a_sigma_rel > 0;
+    cv::Mat_<double> c_a_plane;
+    if (c_a_mismatch)
+        c_a_plane = rc::make_c_a_plane(node_w, node_h, cfg.core.pixel.c_a_f, cfg.rc.mismatch.c_a_sigma_rel,
+                                       cfg.rc.mismatch.seed);
     {
         // Finite switches, their mismatch and charge injection (docs/models/switch_network_rc.md).
-        // The C_a plane is rc::make_c_a_plane of mismatch.c_a_sigma_rel / mismatch.rc_seed, the
-        // same deterministic plane the noise model hands to the array for its weighted mean.
         // Everything on the Va nodes lives on the pixel architecture's node grid.
-        const int w = chip.array.architecture().node_width(), h = chip.array.architecture().node_height();
-        const bool c_a_mismatch = cfg.core.effects.mismatch_enabled && cfg.rc.mismatch.c_a_sigma_rel > 0;
-        cv::Mat_<double> c_a_plane;
-        if (c_a_mismatch)
-            c_a_plane = rc::make_c_a_plane(w, h, cfg.core.pixel.c_a_f, cfg.rc.mismatch.c_a_sigma_rel,
-                                           cfg.rc.mismatch.seed);
-        switches::NodeGrid grid{w, h, cfg.core.pixel.c_a_f, c_a_plane, cfg.core.pixel.va_floor_v};
+        switches::NodeGrid grid{node_w, node_h, cfg.core.pixel.c_a_f, c_a_plane, cfg.core.pixel.va_floor_v};
         chip.switches.set_model(
             switches::make_switch_model(cfg.core.switches.model, grid, cfg.rc, cfg.core.effects.mismatch_enabled));
         const auto& ci = cfg.rc.charge_injection;
         if (ci.enabled) {
             const rc::ChargeInjectionParams p{ci.q_per_switch_c, ci.sigma_c, ci.seed};
             chip.array.switch_open_dv_v = c_a_mismatch ? rc::charge_injection_dv(c_a_plane, p)
-                                                       : rc::charge_injection_dv(w, h, cfg.core.pixel.c_a_f, p);
+                                                       : rc::charge_injection_dv(node_w, node_h, cfg.core.pixel.c_a_f, p);
         }
     }
     if (cfg.core.effects.noise_enabled || cfg.core.effects.mismatch_enabled) {
         // Noise and mismatch (models/noise); C_a mismatch shares the rc area's keys and plane.
-        const auto& arch = chip.array.architecture();
-        cv::Mat_<double> c_a;
-        if (cfg.core.effects.mismatch_enabled && cfg.rc.mismatch.c_a_sigma_rel > 0)
-            c_a = rc::make_c_a_plane(arch.node_width(), arch.node_height(), cfg.core.pixel.c_a_f,
-                                     cfg.rc.mismatch.c_a_sigma_rel, cfg.rc.mismatch.seed);
-        auto nm = std::make_shared<noise::NoiseModel>(cfg.core, cfg.noise, c_a, arch.node_width(), arch.node_height());
+        auto nm = std::make_shared<noise::NoiseModel>(cfg.core, cfg.noise, c_a_plane, node_w, node_h);
         chip.effects_for_frame = [nm](std::int64_t frame) { return nm->frame(frame); };
     }
     chip.rc_transient_samples = chip.switches.finite() ? cfg.core.output.vcd_rc_samples : 0;
