@@ -60,9 +60,16 @@ target_link_libraries(sehdr_app PUBLIC sehdr_sc sehdr_rc sehdr_noise opencv_imgc
 target_link_libraries(sehdr_app PUBLIC sehdr_quality opencv_photo)  # sehdr compare
 target_compile_definitions(sehdr_app PRIVATE SEHDR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SEHDR_VERSION="${PROJECT_VERSION}")
+# sehdr characterize: analysis (plain C++) and runner; the prototype preset is embedded.
+file(READ ${CMAKE_SOURCE_DIR}/stimuli/presets/prototype.yaml SEHDR_PROTOTYPE_YAML)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/stimuli/presets/prototype.yaml)
+configure_file(app/presets_embed.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/presets_embed.cpp @ONLY)
+target_sources(sehdr_app PRIVATE app/characterize_analysis.cpp app/characterize_command.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/presets_embed.cpp)
+target_sources(sehdr_app PRIVATE app/redistribution_command.cpp)  # sehdr redistribution
 
 add_executable(sehdr app/main.cpp app/lazy_imgcodecs.cpp)
-target_link_libraries(sehdr PRIVATE sehdr_app sehdr_characterize CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_link_libraries(sehdr PRIVATE sehdr_app CLI11::CLI11 ${CMAKE_DL_LIBS})
 # Start-up: image codecs load on first use (app/lazy_imgcodecs.cpp); --as-needed drops the eager dependency.
 target_link_options(sehdr PRIVATE -Wl,--as-needed)
 target_compile_definitions(sehdr PRIVATE SEHDR_IMGCODECS_LIB="$<TARGET_SONAME_FILE_NAME:opencv_imgcodecs>")

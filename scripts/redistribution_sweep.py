@@ -1,8 +1,7 @@
 #!/usr/bin/python3
 """Redistribution-timing sweep: pulse width needed for a one-LSB residual.
 
-Runs the redistribution testbench (`sehdr redistribution`, or the stand-alone
-`sehdr-redistribution` driver built from testbenches/rc) over array sizes
+Runs the redistribution testbench (`sehdr redistribution`) over array sizes
 (QVGA .. 4K) and switch time constants R_on*C_a, collects the JSON outputs and
 writes
 
@@ -38,22 +37,14 @@ DEFAULT_R_ON_OHM = 10e3     # switches.r_on default -> R_on*C_a = 200 ps
 
 
 def find_exe(explicit):
-    """The project binary with the subcommand if it has it, else the driver."""
+    """`sehdr redistribution` of the given binary, or of the first build found."""
     if explicit:
-        return [explicit] if os.path.basename(explicit) != "sehdr" else [explicit, "redistribution"]
-    cands = [os.path.join(ROOT, d) for d in ("build", "build-rc", "build-release")]
-    for d in cands:
-        sehdr = os.path.join(d, "sehdr")
+        return [explicit, "redistribution"]
+    for d in ("build", "build-rc", "build-release"):
+        sehdr = os.path.join(ROOT, d, "sehdr")
         if os.access(sehdr, os.X_OK):
-            r = subprocess.run([sehdr, "redistribution", "--help"], capture_output=True)
-            if r.returncode == 0:
-                return [sehdr, "redistribution"]
-    for d in cands:
-        drv = os.path.join(d, "sehdr-redistribution")
-        if os.access(drv, os.X_OK):
-            return [drv]
-    sys.exit("redistribution_sweep: no `sehdr redistribution` or `sehdr-redistribution` found "
-             "under build*/; build one or pass --exe")
+            return [sehdr, "redistribution"]
+    sys.exit("redistribution_sweep: no build*/sehdr found; build one or pass --exe")
 
 
 def run_one(cmd, w, h, r_on, c_a, out):
@@ -77,7 +68,7 @@ def run_one(cmd, w, h, r_on, c_a, out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--exe", help="sehdr binary or sehdr-redistribution driver")
+    ap.add_argument("--exe", help="the sehdr binary")
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "redistribution_sweep"))
     ap.add_argument("--c-a", type=float, default=DEFAULT_C_A_F, help="node capacitance (F)")
     ap.add_argument("--rc-ps", default=",".join(str(v) for v in DEFAULT_RC_PS),

@@ -8,15 +8,15 @@
 //   sehdr sweep --spec SPEC.yaml --out DIR [--engine local|parallel|slurm] [--jobs N] [--dry-run]
 //   sehdr sweep --gather DIR
 //   sehdr compare [--config F] [--set K=V]... --out DIR   HDR techniques side by side
+#include "app/characterize_command.hpp"
 #include "app/compare_command.hpp"
 #include "app/exit_codes.hpp"
 #include "app/interrupts.hpp"
+#include "app/redistribution_command.hpp"
 #include "app/run_command.hpp"
 #include "app/sweep_command.hpp"
 #include "app/spice_command.hpp"
 #include "config/param_registry.hpp"
-#include "noise/characterize.hpp"
-#include "rc/redistribution_testbench.hpp"
 
 #include <CLI/CLI.hpp>
 #include <systemc>
@@ -54,7 +54,7 @@ int sc_main(int argc, char* argv[])
     cmd_run->add_flag("--quiet", run.quiet, "no progress on stderr");
     cmd_run->add_flag("--check", run.check, "validate the configuration and load the scene, then stop");
 
-    sehdr::rc::RedistributionArgs rd;
+    sehdr::app::RedistributionArgs rd;
     auto* cmd_rd = app.add_subcommand("redistribution", "RC redistribution timing testbench (step test)");
     cmd_rd->add_option("--width", rd.width, "array columns")->required();
     cmd_rd->add_option("--height", rd.height, "array rows")->required();
@@ -62,7 +62,7 @@ int sc_main(int argc, char* argv[])
     cmd_rd->add_option("--c-a", rd.c_a_f, "Va node capacitance (F)")->required();
     cmd_rd->add_option("--out", rd.out_dir, "output directory")->required();
 
-    sehdr::noise::CharacterizeArgs ch;
+    sehdr::app::CharacterizeArgs ch;
     auto* cmd_ch = app.add_subcommand("characterize", "EMVA 1288 characterization in linear test mode, and the HDR DR figures");
     cmd_ch->add_option("--preset", ch.preset, "preset (prototype)");
     cmd_ch->add_option("--config", ch.config_file, "YAML configuration applied after the preset");
@@ -148,11 +148,11 @@ int sc_main(int argc, char* argv[])
     if (*cmd_sw) return sehdr::app::run_sweep_command(sw);
     if (*cmd_cmp) return sehdr::app::run_compare(cmp);
     if (*cmd_sp) return sehdr::app::run_spice_command(sp);
-    if (*cmd_ch) return sehdr::noise::run_characterize_command(ch);
+    if (*cmd_ch) return sehdr::app::run_characterize_command(ch);
     if (*cmd_params) {
         std::cout << sehdr::app::params_markdown();
         return 0;
     }
-    if (*cmd_rd) return sehdr::app::report_failures([&] { return sehdr::rc::run_redistribution(rd); });
+    if (*cmd_rd) return sehdr::app::report_failures([&] { return sehdr::app::run_redistribution(rd); });
     return 2;
 }

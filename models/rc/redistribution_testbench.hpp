@@ -1,17 +1,9 @@
-// Redistribution-timing testbench: `sehdr redistribution --width W --height H
-// --r-on R --c-a C --out DIR` (the CLI wiring lives in the app).
-//
-// Contract outputs (outside checks read them; names are exact):
-//   DIR/redistribution.csv   header `pulse_width_s,residual_rel`, one row per
-//                            pulse width, log-spaced 10 per decade from 1e-6 s
-//                            to 1 s (61 rows), residual_rel = (max − min) of
-//                            Va after the pulse / initial spread;
-//   DIR/redistribution.json  tau_slow_s, pulse_width_s_for_residual
-//                            {"1e-2","1e-3","1e-6"} (shortest width reaching
-//                            it, bisected on the exact solution), the inputs,
-//                            and extras (LSB criteria, asymptotic estimates).
-// Both files are written to temporaries in DIR and renamed into place, so a
-// failed run leaves nothing half-written.
+// Redistribution-timing testbench: the step test of the finite-resistance
+// GL_EN network (plain C++).  A W x H array of Va nodes, 1 V on the top-left
+// quadrant and 0 V elsewhere, no photocurrent: the residual spread after a
+// pulse of width t, over 1e-6 .. 1 s, and the shortest widths reaching given
+// residuals.  `sehdr redistribution` (app/redistribution_command.hpp) runs it
+// and writes the contract files.
 #pragma once
 
 #include <map>
@@ -20,10 +12,9 @@
 
 namespace sehdr::rc {
 
-struct RedistributionArgs {
-    int width = 320, height = 240;
-    double r_on_ohm = 10e3, c_a_f = 20e-15;
-    std::string out_dir;
+struct StepTest {
+    int width = 320, height = 240;            // Va nodes (array.width, array.height), each >= 2
+    double r_on_ohm = 10e3, c_a_f = 20e-15;   // switches.r_on (Ohm), pixel.c_a (F), both > 0
 };
 
 struct RedistributionResult {
@@ -34,12 +25,11 @@ struct RedistributionResult {
     bool residual_monotone = true;                     // checked on the sweep
 };
 
-// Validates the arguments (config::ConfigError naming the flag and key) and
-// computes everything, writing nothing.
-RedistributionResult compute_redistribution(const RedistributionArgs& args);
+// The contract's residual targets and their keys in width_for_residual.
+const std::vector<std::pair<double, std::string>>& residual_targets();
 
-// compute_redistribution + writes the two files.  Returns 0.  Throws
-// config::ConfigError for bad arguments and for an unwritable DIR.
-int run_redistribution(const RedistributionArgs& args);
+// Computes everything, writing nothing.  The caller validates the ranges
+// (the CLI names its flags); a test outside them throws std::invalid_argument.
+RedistributionResult compute_redistribution(const StepTest& test);
 
 }  // namespace sehdr::rc

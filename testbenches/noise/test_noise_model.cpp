@@ -2,7 +2,7 @@
 // statistics and bad input.  No simulation here.
 #include "app/full_config.hpp"
 #include "config/param_registry.hpp"
-#include "noise/characterize.hpp"
+#include "app/characterize_command.hpp"
 #include "noise/counter_rng.hpp"
 #include "noise/noise_model.hpp"
 
@@ -277,16 +277,16 @@ TEST_CASE("bad noise input is a ConfigError naming the key", "[noise][errors]")
     nc.noise.dark.small_a = -1;
     CHECK_THAT(error_of([&] { noise::validate_noise(nc); }), Catch::Contains("noise.dark_current.small"));
     // Unknown presets.
-    CHECK_THAT(error_of([] { noise::preset_yaml("protoype"); }), Catch::Contains("--preset protoype"));
+    CHECK_THAT(error_of([] { app::preset_yaml("protoype"); }), Catch::Contains("--preset protoype"));
 }
 
 TEST_CASE("the prototype preset and stimuli/presets/prototype.yaml load and validate", "[noise][preset]")
 {
     config::Registry reg;
     app::FullConfig c;
-    noise::CharacterizeArgs a;
+    app::CharacterizeArgs a;
     a.preset = "prototype";
-    noise::load_characterize_config(reg, c, a);
+    app::load_characterize_config(reg, c, a);
     CHECK(c.core.array.width == 320);
     CHECK(c.core.array.height == 240);
     CHECK(c.core.adc.bits == 8);

@@ -1,6 +1,5 @@
-# Finite switch resistance: kernel tests, benchmark, and a stand-alone driver
-# of the redistribution testbench (for scripts/redistribution_sweep.py while
-# or where `sehdr redistribution` is not available).
+# Finite switch resistance: kernel tests and benchmark (the redistribution
+# command's tests are in testbenches/app).
 sehdr_add_test(test_rc
   SOURCES
     test_rc_modal.cpp
@@ -22,6 +21,3 @@ target_sources(sehdr-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench_rc.cpp)
 target_link_libraries(sehdr-bench PRIVATE sehdr_rc)
 target_include_directories(sehdr-bench PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/bench)
 
-add_executable(sehdr-redistribution redistribution_main.cpp)
-target_link_libraries(sehdr-redistribution PRIVATE sehdr_rc CLI11::CLI11)
-set_target_properties(sehdr-redistribution PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

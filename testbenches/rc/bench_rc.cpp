@@ -95,7 +95,7 @@ void BM_rc_testbench(benchmark::State& st)
 {
     const int w = static_cast<int>(st.range(0)), h = static_cast<int>(st.range(1));
     for (auto _ : st) {
-        auto r = sehdr::rc::compute_redistribution({w, h, kR, kC, "unused"});
+        auto r = sehdr::rc::compute_redistribution({w, h, kR, kC});
         benchmark::DoNotOptimize(r.tau_slow_s);
     }
 }

@@ -2,7 +2,7 @@
 #include "app/full_config.hpp"
 #include "config/param_registry.hpp"
 #include "app/subprocess.hpp"
-#include "noise/characterize.hpp"
+#include "app/characterize_command.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -38,7 +38,7 @@ TEST_CASE("characterize at 12 bit: K and QE within 3 percent, saturation within 
     // 128 x 96 pixels: each point's variance is known to sqrt(2/N) = 1.3 %,
     // so the fitted K to well under 3 %.
     const auto c = small_config(12, false, 128, 96);
-    const auto r = noise::characterize(c, {}, true);
+    const auto r = app::characterize(c, {}, true);
     INFO(r.json.dump(1).substr(0, 3000));
     CHECK(r.K_dn_per_e == Approx(r.K_analytic).epsilon(0.03));
     // The standard takes saturation at the variance maximum (found from the
@@ -82,7 +82,7 @@ TEST_CASE("characterize with mismatch: PRNU and DSNU seen, emva1288 descriptor, 
     const auto dir = std::filesystem::temp_directory_path() / ("sehdr_char_" + std::to_string(getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    const auto r = noise::characterize(c, dir, true);
+    const auto r = app::characterize(c, dir, true);
     CHECK(double(r.json["prnu_percent"]) == Approx(1.0).epsilon(0.25));
     CHECK(double(r.json["dsnu_e"]) > 0);
     std::ifstream f(dir / "emva1288" / "emva1288_descriptor.txt");

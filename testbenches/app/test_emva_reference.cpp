@@ -5,7 +5,7 @@
 #include "app/full_config.hpp"
 #include "app/subprocess.hpp"
 #include "config/param_registry.hpp"
-#include "noise/characterize.hpp"
+#include "app/characterize_command.hpp"
 #include "noise/emva_analysis.hpp"
 #include "sc_test_support.hpp"
 
@@ -42,7 +42,7 @@ fs::path reference_src()
 // Runs scripts/compare_emva_reference.py (the reference on the exported
 // series, the side-by-side table, exit 1 outside the promised agreement);
 // returns the reference's figures.
-json run_reference(const fs::path& dir, const noise::Characterization& c)
+json run_reference(const fs::path& dir, const app::Characterization& c)
 {
     {
         std::ofstream f(dir / "characterization.json");
@@ -64,7 +64,7 @@ json run_reference(const fs::path& dir, const noise::Characterization& c)
     return json::parse(f);
 }
 
-void check_against_reference(const noise::Characterization& c, const json& ref)
+void check_against_reference(const app::Characterization& c, const json& ref)
 {
     const json& j = c.json;
     INFO("reference: " << ref.dump());
@@ -96,9 +96,9 @@ app::FullConfig prototype()
 {
     config::Registry reg;
     app::FullConfig cfg;
-    noise::CharacterizeArgs a;
+    app::CharacterizeArgs a;
     a.preset = "prototype";
-    noise::load_characterize_config(reg, cfg, a);
+    app::load_characterize_config(reg, cfg, a);
     return cfg;
 }
 
@@ -108,7 +108,7 @@ TEST_CASE("characterize prototype (8 bit, quantization-limited): the standard's 
 {
     SKIP_WITHOUT_REFERENCE();
     const auto dir = testing::scratch_dir("emva-ref-prototype");
-    const auto c = noise::characterize(prototype(), dir, true);
+    const auto c = app::characterize(prototype(), dir, true);
     const json ref = run_reference(dir, c);
     CHECK(c.dark_noise_quantization_limited);
     check_against_reference(c, ref);
@@ -130,7 +130,7 @@ TEST_CASE("characterize at 12 bit with mismatch (not quantization-limited): the 
     cfg.core.effects.noise_enabled = true;
     cfg.core.effects.mismatch_enabled = true;
     const auto dir = testing::scratch_dir("emva-ref-12bit");
-    const auto c = noise::characterize(cfg, dir, true);
+    const auto c = app::characterize(cfg, dir, true);
     const json ref = run_reference(dir, c);
     CHECK_FALSE(c.dark_noise_quantization_limited);
     check_against_reference(c, ref);
@@ -141,7 +141,7 @@ TEST_CASE("characterize prototype: the quantization-corrected K and dark noise r
 {
     // Runs without the reference: the project's own estimates against the
     // closed-form gain and noise budget of the model (docs section 3.3).
-    const auto c = noise::characterize(prototype(), {}, true);
+    const auto c = app::characterize(prototype(), {}, true);
     const json& bs = c.json["beyond_standard"];
     INFO(bs.dump(1));
     INFO("standard K " << c.K_dn_per_e << ", analytic " << c.K_analytic);
@@ -153,7 +153,7 @@ TEST_CASE("characterize prototype: the quantization-corrected K and dark noise r
     CHECK(c.dark_noise_quantization_limited);
     CHECK(c.dark_noise_e > 1.5 * c.dark_noise_analytic_e);
     // The printed summary states the limit as a limit, never "0 e-".
-    const std::string s = noise::summary_text(c, "OUT");
+    const std::string s = app::summary_text(c, "OUT");
     INFO(s);
     CHECK(s.find("quantization-limited") != std::string::npos);
     CHECK(s.find("<= ") != std::string::npos);
@@ -168,7 +168,7 @@ TEST_CASE("characterize 8 bit without mismatch: the quantization-aware fit is ex
     cfg.core.effects.mismatch_enabled = false;
     cfg.core.array.width = 160;
     cfg.core.array.height = 120;
-    const auto c = noise::characterize(cfg, {}, true);
+    const auto c = app::characterize(cfg, {}, true);
     INFO(c.json["beyond_standard"].dump(1));
     INFO("standard K " << c.K_dn_per_e << ", analytic " << c.K_analytic);
     CHECK(c.dark_noise_quantization_limited);

@@ -1,75 +1,28 @@
-#define SC_INCLUDE_DYNAMIC_PROCESSES
-#include "noise/characterize.hpp"
+#include "app/characterize_analysis.hpp"
 
-#include "app/exit_codes.hpp"
-#include "app/output_dir.hpp"
-#include "app/sehdr_system.hpp"
-#include "app/subprocess.hpp"
 #include "config/param_registry.hpp"
-#include "kernels/adc.hpp"
-#include "noise/counter_rng.hpp"
 #include "noise/emva_analysis.hpp"
 #include "noise/emva_quantization.hpp"
-#include "sc/fpga_register_bank.hpp"
+#include "noise/noise_config.hpp"
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
-#include <systemc>
-#include <tlm>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <iostream>
-#include <numeric>
+#include <limits>
+#include <stdexcept>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace sehdr::noise {
+namespace sehdr::app {
 
-const char* prototype_preset_yaml();  // generated from stimuli/presets/prototype.yaml
-
-std::vector<std::string> preset_names() { return {"prototype"}; }
-
-const char* preset_yaml(const std::string& name)
-{
-    if (name == "prototype") return prototype_preset_yaml();
-    std::string known;
-    for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
-    throw config::ConfigError(fmt::format("--preset {}: unknown preset (known: {})", name, known));
-}
-
-void load_characterize_config(config::Registry& reg, app::FullConfig& cfg, const CharacterizeArgs& a)
-{
-    app::register_all(reg, cfg);
-    if (!a.preset.empty()) reg.load_yaml_text(preset_yaml(a.preset), "preset " + a.preset);
-    if (!a.config_file.empty()) reg.load_yaml_file(a.config_file);
-    for (const auto& s : a.sets) reg.set_assignment(s);
-    app::validate_all(cfg);
-}
+using noise::kBoltzmann_J_per_K;
+using noise::kElementaryCharge_C;
+using noise::dark_current_at;
+namespace emva = noise::emva;
 
 namespace {
-
-// Uniform illumination, one level per frame index (past the plan: dark).
-class UniformSeries : public stimuli::StimulusSource {
-public:
-    UniformSeries(int w, int h, std::vector<double> levels) : w_(w), h_(h), levels_(std::move(levels)) {}
-    int width() const override { return w_; }
-    int height() const override { return h_; }
-    stimuli::FrameStimulus frame(int i, double) const override
-    {
-        const double v = (i >= 0 && std::size_t(i) < levels_.size()) ? levels_[std::size_t(i)] : 0.0;
-        return {cv::Mat_<double>(h_, w_, v), {{0.0, 1.0}}};
-    }
-    std::string describe() const override { return fmt::format("EMVA 1288 uniform series, {} frames", levels_.size()); }
-
-private:
-    int w_, h_;
-    std::vector<double> levels_;
-};
 
 // Histogram of a non-uniformity image for the EMVA 1288 DSNU / PRNU plots:
 // bins as wide as the image's resolution (an average of L integer codes moves
@@ -120,19 +73,28 @@ Intervals intervals_for(double t_adj, double t_max, double v_reset, double vth, 
 
 }  // namespace
 
-Characterization characterize(const app::FullConfig& cfg_in, const fs::path& stage, bool quiet)
+double CharacterizationPlan::photons(double i_a) const
 {
-    app::FullConfig cfg = cfg_in;
+    return i_a * t_exp_s / (kElementaryCharge_C * eta_analytic);
+}
+
+CharacterizationPlan plan_characterization(const FullConfig& cfg_in)
+{
+    CharacterizationPlan plan;
+    plan.cfg = cfg_in;
+    FullConfig& cfg = plan.cfg;
     cfg.tuner.policy = "fixed";
     cfg.core.sequencer.t_adj_s = 0.0;
+    // Out of reset in linear test mode: frame 0 latches it, and the host's
+    // start-up read-modify-write of CTRL over the link keeps it.
+    cfg.core.sequencer.linear_test_mode = true;
     cfg.core.output.vcd.clear();
     cfg.core.output.probes.clear();
-    app::validate_all(cfg);
+    validate_all(cfg);
     const auto& core = cfg.core;
     const auto& kc = cfg.noise.characterize;
-    const int W = core.array.width, H = core.array.height;
     const double e = kElementaryCharge_C;
-    kernels::AdcParams adc;
+    kernels::AdcParams& adc = plan.adc;
     adc.bits = core.adc.bits;
     adc.v_dark_v = core.adc.v_dark_v;
     adc.v_sat_v = core.adc.v_sat_v;
@@ -171,64 +133,38 @@ Characterization characterize(const app::FullConfig& cfg_in, const fs::path& sta
     }
     const double i50 = 0.5 * i_sat_light;
     for (int i = 0; i < L; ++i) levels.push_back(i50);
-    const int frames = int(levels.size());
 
-    // One simulation for the whole series.
-    UniformSeries src(W, H, levels);
-    std::vector<cv::Mat> codes(static_cast<std::size_t>(frames));
-    int got = 0;
-    bool linear_at_end = false;
-    {
-        // The system is never destroyed: tearing SystemC modules down after
-        // sc_stop crashed in sc_event::cancel (fpga signals); one elaboration
-        // per process anyway.  The source must outlive it too.
-        auto* src_keep = new UniformSeries(src);
-        auto& top_ = *new app::sehdr_system("sehdr", cfg, *src_keep);
-        // Linear test mode through the FPGA's CTRL register (bit 2), written
-        // before the start so that the first frame's shadow latch sees it.
-        auto set_linear = [&top_] {
-            std::uint32_t v = top_.fpga.bank.peek(fpga::reg::CTRL) | fpga::bits::CTRL_LINEAR_TEST_MODE;
-            tlm::tlm_generic_payload gp;
-            gp.set_command(tlm::TLM_WRITE_COMMAND);
-            gp.set_address(fpga::reg::CTRL);
-            gp.set_data_ptr(reinterpret_cast<unsigned char*>(&v));
-            gp.set_data_length(4);
-            gp.set_streaming_width(4);
-            gp.set_byte_enable_ptr(nullptr);
-            gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-            top_.fpga.bank.transport(gp);
-            if (!gp.is_response_ok())
-                throw std::runtime_error("characterize: the FPGA refused CTRL.LINEAR_TEST_MODE: " +
-                                         gp.get_response_string());
-        };
-        set_linear();
-        // The host's start-up write of CTRL (RUN | IRQ_EN, at about one link
-        // latency) clears the bit again: set it once more half a frame period
-        // later, before frame 1 latches its settings (frame 0 latched at 0 s).
-        const sc_core::sc_time t_again(0.5 * core.sequencer.frame_period_s, sc_core::SC_SEC);
-        sc_core::sc_spawn([set_linear, t_again] {
-            sc_core::wait(t_again);
-            set_linear();
-        });
-        auto last = std::chrono::steady_clock::now();
-        top_.host.on_frame = [&](const sc::TunedFrame& t, const cv::Mat& c) {
-            if (got < frames) codes[std::size_t(got)] = c.clone();
-            ++got;
-            const auto now = std::chrono::steady_clock::now();
-            if (!quiet && (now - last > std::chrono::seconds(2) || got == frames)) {
-                std::cerr << fmt::format("sehdr characterize: frame {}/{}\n", got, frames);
-                last = now;
-            }
-            if (got >= frames) {
-                linear_at_end = top_.fpga.bank.shadow().linear_test_mode;
-                sc_core::sc_stop();
-            }
-        };
-        sc_core::sc_start(sc_core::sc_time((frames + 2) * core.sequencer.frame_period_s + 1.0, sc_core::SC_SEC));
-    }
-    if (got < frames) throw std::runtime_error(fmt::format("characterize: {} of {} frames delivered", got, frames));
-    if (!linear_at_end)
-        throw std::runtime_error("characterize: CTRL.LINEAR_TEST_MODE was cleared during the series (by the host?)");
+    plan.t_exp_s = t_exp;
+    plan.K_analytic = K_analytic;
+    plan.eta_analytic = eta_analytic;
+    plan.drop_top_v = drop_top_v;
+    plan.dark_a = dark_a;
+    plan.sat_light_e = sat_light_e;
+    plan.dark_frames = L;
+    plan.points = P;
+    plan.levels_a = std::move(levels);
+    plan.point_a = std::move(point_i);
+    plan.i50_a = i50;
+    return plan;
+}
+
+Characterization analyse_characterization(const CharacterizationPlan& plan, const std::vector<cv::Mat>& codes)
+{
+    if (int(codes.size()) != plan.frames())
+        throw std::invalid_argument(fmt::format("characterize: {} code images for a plan of {} frames", codes.size(),
+                                                plan.frames()));
+    const FullConfig& cfg = plan.cfg;
+    const auto& core = cfg.core;
+    const auto& kc = cfg.noise.characterize;
+    const int W = core.array.width, H = core.array.height;
+    const double e = kElementaryCharge_C;
+    const kernels::AdcParams& adc = plan.adc;
+    const double t_exp = plan.t_exp_s;
+    const double c_px = core.pixel.c_px_f;
+    const double eta_analytic = plan.eta_analytic, K_analytic = plan.K_analytic;
+    const double drop_top_v = plan.drop_top_v, dark_a = plan.dark_a, sat_light_e = plan.sat_light_e;
+    const int L = plan.dark_frames, P = plan.points;
+    const std::vector<double>& point_i = plan.point_a;
 
     // ---- EMVA 1288 analysis: the standard's figures, computed its way ----
     emva::Series series;
@@ -459,33 +395,6 @@ Characterization characterize(const app::FullConfig& cfg_in, const fs::path& sta
                  {"linearity_max_index", std1288.index_linearity_max},
                  {"linearity_slope", std1288.linearity_slope}, {"linearity_offset", std1288.linearity_offset}};
 
-    if (!stage.empty()) {
-        const fs::path dir = stage / "emva1288";
-        fs::create_directories(dir);
-        const bool png16 = adc.bits > 8;
-        auto write = [&](const cv::Mat& m, const std::string& name) {
-            cv::Mat o = m;
-            if (png16 && m.type() != CV_16U) m.convertTo(o, CV_16U);
-            if (!cv::imwrite((dir / name).string(), o)) throw std::runtime_error("cannot write " + name);
-            return name;
-        };
-        std::ofstream d(dir / "emva1288_descriptor.txt");
-        const long long exp_ns = std::llround(t_exp * 1e9);
-        d << "# sehdr EMVA 1288 series, linear test mode, illumination variation at fixed exposure\n";
-        d << "v 4.0\n" << fmt::format("n {} {} {}\n", adc.bits, W, H);
-        d << fmt::format("d {}\n", exp_ns);
-        d << "i " << write(codes[0], "dark_000.png") << "\n" << "i " << write(codes[1], "dark_001.png") << "\n";
-        for (int k = 0; k < P; ++k) {
-            d << fmt::format("b {} {:.6f}\n", exp_ns, mu_p[std::size_t(k)]);
-            for (int f = 0; f < 2; ++f)
-                d << "i " << write(codes[std::size_t(L + 2 * k + f)], fmt::format("bright_{:03d}_{}.png", k, f)) << "\n";
-        }
-        d << fmt::format("d {}\n", exp_ns);
-        for (int i = 0; i < L; ++i) d << "i " << (i < 2 ? fmt::format("dark_{:03d}.png", i) : write(codes[std::size_t(i)], fmt::format("dark_{:03d}.png", i))) << "\n";
-        d << fmt::format("b {} {:.6f}\n", exp_ns, i50 * t_exp / (e * eta_analytic));
-        for (int i = 0; i < L; ++i) d << "i " << write(s50[std::size_t(i)], fmt::format("spatial50_{:03d}.png", i)) << "\n";
-        if (!d) throw std::runtime_error("cannot write the emva1288 descriptor");
-    }
     return out;
 }
 
@@ -520,37 +429,4 @@ std::string summary_text(const Characterization& c, const fs::path& where)
         j["dr_non_saturation_db"].get<double>(), where.string());
 }
 
-int run_characterize_command(const CharacterizeArgs& args)
-{
-    config::Registry reg;
-    app::FullConfig cfg;
-    std::unique_ptr<app::OutputDir> out;
-    return app::report_failures([&] {
-        load_characterize_config(reg, cfg, args);
-        out = std::make_unique<app::OutputDir>(args.out_dir);
-        const fs::path stage = out->path("characterization.json").parent_path();
-        auto c = characterize(cfg, stage, args.quiet);
-        c.json["config"] = reg.to_json();
-        c.json["preset"] = args.preset;
-        {
-            std::ofstream f(stage / "characterization.json");
-            f << c.json.dump(2) << "\n";
-            if (!f) throw std::runtime_error("cannot write characterization.json");
-        }
-        // Plots (optional: needs /usr/bin/python3 with numpy and matplotlib).
-        const fs::path script = fs::path(SEHDR_SOURCE_DIR) / "scripts" / "plot_characterization.py";
-        if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
-            app::SpawnOptions opt;
-            opt.stdout_file = opt.stderr_file = "/dev/null";
-            const auto res = app::run_process(
-                {"/usr/bin/python3", script.string(), (stage / "characterization.json").string(), stage.string()}, opt);
-            if (!res.ok() && !args.quiet)
-                std::cerr << "sehdr characterize: warning: plots not written (" << script.string() << " failed)\n";
-        }
-        out->commit();
-        if (!args.quiet) std::cout << summary_text(c, out->target());
-        return 0;
-    });
-}
-
-}  // namespace sehdr::noise
+}  // namespace sehdr::app
