@@ -154,15 +154,25 @@ int run_characterize_command(const CharacterizeArgs& args)
             f << c.json.dump(2) << "\n";
             if (!f) throw std::runtime_error("cannot write characterization.json");
         }
-        // Plots (optional: needs /usr/bin/python3 with numpy and matplotlib).
-        const fs::path script = fs::path(SEHDR_SOURCE_DIR) / "scripts" / "plot_characterization.py";
-        if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
+        // The plots are part of the outputs (output.plots, default on): as for
+        // `sehdr run`, a failing plot script fails the command and nothing is committed.
+        if (cfg.core.output.plots) {
+            const std::string script = std::string(SEHDR_SOURCE_DIR) + "/scripts/plot_characterization.py";
             SpawnOptions opt;
-            opt.stdout_file = opt.stderr_file = "/dev/null";
+            opt.stdout_file = opt.stderr_file = stage / ".plots.log";  // removed before the commit
             const auto res = run_process(
-                {"/usr/bin/python3", script.string(), (stage / "characterization.json").string(), stage.string()}, opt);
-            if (!res.ok() && !args.quiet)
-                std::cerr << "sehdr characterize: warning: plots not written (" << script.string() << " failed)\n";
+                {"/usr/bin/python3", script, (stage / "characterization.json").string(), stage.string()}, opt);
+            std::string last;
+            {
+                std::ifstream log(*opt.stderr_file);
+                for (std::string l; std::getline(log, l);)
+                    if (!l.empty()) last = l;
+            }
+            fs::remove(*opt.stderr_file);
+            if (!res.ok())
+                throw std::runtime_error(fmt::format("plot script {} failed ({}){}{}", script,
+                                                     res.started ? res.describe() : res.error,
+                                                     last.empty() ? "" : ": ", last));
         }
         out->commit();
         if (!args.quiet) std::cout << summary_text(c, out->target());

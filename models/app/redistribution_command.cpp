@@ -1,5 +1,6 @@
 #include "app/redistribution_command.hpp"
 
+#include "app/output_dir.hpp"
 #include "config/param_registry.hpp"
 
 #include <fmt/core.h>
@@ -8,7 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <system_error>
+#include <stdexcept>
 
 namespace sehdr::app {
 
@@ -17,29 +18,12 @@ using config::ConfigError;
 
 namespace {
 
-// Writes `text` to dir/name through a temporary in the same directory.
-void write_atomically(const fs::path& dir, const std::string& name, const std::string& text)
+void write_text(const fs::path& p, const std::string& text)
 {
-    const fs::path final_path = dir / name;
-    const fs::path tmp = dir / ("." + name + ".tmp");
-    {
-        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-        if (!f) throw ConfigError("--out " + dir.string() + ": cannot write " + tmp.string());
-        f << text;
-        f.flush();
-        if (!f) {
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            throw ConfigError("--out " + dir.string() + ": write failed for " + tmp.string());
-        }
-    }
-    std::error_code ec;
-    fs::rename(tmp, final_path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw ConfigError("--out " + dir.string() + ": cannot create " + final_path.string() +
-                          ": " + ec.message());
-    }
+    std::ofstream f(p, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.flush();
+    if (!f) throw std::runtime_error("cannot write " + p.filename().string());
 }
 
 }  // namespace
@@ -130,17 +114,12 @@ std::string redistribution_json(const RedistributionArgs& a, const rc::Redistrib
 int run_redistribution(const RedistributionArgs& a)
 {
     check_redistribution_args(a);
+    // Staged like `sehdr run`: checked before computing, swapped in whole, removed on failure or signal.
+    OutputDir out(a.out_dir);
     const rc::RedistributionResult r = rc::compute_redistribution(a.step());
-
-    const fs::path dir(a.out_dir);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir))
-        throw ConfigError("--out " + a.out_dir + ": cannot create the output directory" +
-                          (ec ? ": " + ec.message() : std::string()));
-
-    write_atomically(dir, "redistribution.csv", redistribution_csv(r));
-    write_atomically(dir, "redistribution.json", redistribution_json(a, r));
+    write_text(out.path("redistribution.csv"), redistribution_csv(r));
+    write_text(out.path("redistribution.json"), redistribution_json(a, r));
+    out.commit();
     return 0;
 }
 

@@ -35,7 +35,9 @@ std::string redistribution_csv(const rc::RedistributionResult& r);
 std::string redistribution_json(const RedistributionArgs& args, const rc::RedistributionResult& r);
 
 // check + compute + write.  Returns 0.  Throws config::ConfigError for bad
-// arguments and for an unwritable DIR.
+// arguments and for an unwritable DIR (both before computing).  DIR is all or
+// nothing, as for `sehdr run` (app/output_dir.hpp): written into
+// `.DIR.partial-PID` beside it and swapped in whole when complete.
 int run_redistribution(const RedistributionArgs& args);
 
 }  // namespace sehdr::app
