@@ -14,7 +14,7 @@ packages=(build-essential cmake pkg-config libsystemc-dev libopencv-dev libopenc
           libbenchmark-dev python3-numpy python3-matplotlib gtkwave
           python3-scipy python3-opencv ngspice parallel slurm-wlm munge chromium xvfb
           clang libclang-rt-14-dev)
-packages+=(python3-lxml python3-pil)  # EMVA 1288: the reference implementation run by testbenches/noise (its process module)
+packages+=(python3-lxml python3-pil)  # EMVA 1288: the reference implementation run by testbenches/app/characterize (its process module)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

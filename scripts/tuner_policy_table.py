@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Compare the tuner policies with real closed-loop runs: the table of
-docs/models/host_tuner.md ("Which policy: measured").
+docs/models/tuner.md ("Which policy: measured").
 
 For every case (a builtin scene or sequence, and the real scenes of
 ../shared/scenes when present) it runs `sehdr run` once per policy (the

@@ -3,7 +3,7 @@
 // Every criterion maps a histogram to one number where larger is better (the
 // flowchart improves while corr rises and restarts when it falls below
 // k2·prev_corr).  Formulas and the reason the literal readings are degenerate:
-// docs/models/host_tuner.md.
+// docs/models/tuner.md.
 #pragma once
 
 #include <opencv2/core.hpp>

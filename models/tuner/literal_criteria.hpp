@@ -1,5 +1,5 @@
 // The literal readings of the paper's corr, kept to show why they cannot drive
-// the flowchart (docs/models/host_tuner.md, "Why the literal readings fail").
+// the flowchart (docs/models/tuner.md, "Why the literal readings fail").
 #pragma once
 
 #include "tuner/criterion.hpp"

@@ -2,7 +2,7 @@
 // golden): the scalar objective, pending frames, the locked phase and its
 // restart test.  Each subclass only says which T_adj to try next.
 //
-// Objective (docs/models/host_tuner.md, "Search policies"):
+// Objective (docs/models/tuner.md, "Search policies"):
 //     J = corr − tuner.sat_weight · sat / (W·H)
 // larger is better; a frame "improves" when its J exceeds the best J of the
 // current search by more than tuner.min_gain (default 1e-3).  With sat_weight = 1 a saturated fraction f costs

@@ -19,7 +19,7 @@ namespace sehdr::tuner {
 struct TunerConfig {
     // tuner.policy: "fixed" (T_adj never changes), "paper" (the flowchart), or
     // a search policy: "from_previous", "dynamic_step", "golden"
-    // (docs/models/host_tuner.md).  The list is tuner_policy_names().
+    // (docs/models/tuner.md).  The list is tuner_policy_names().
     std::string policy = "paper";
     // tuner.sat_weight [-], >= 0: the search policies maximise
     // J = corr − sat_weight·sat/(W·H); the paper and fixed policies ignore it.
@@ -37,7 +37,7 @@ struct TunerConfig {
     double k2 = 0.8;
     // tuner.criterion: the `corr` figure. "corr" = pinned-CDF correlation
     // (default), "emd", "ks", and the literal, degenerate "flat" and
-    // "equalize_hist" readings (docs/models/host_tuner.md says why they fail).
+    // "equalize_hist" readings (docs/models/tuner.md says why they fail).
     std::string criterion = "corr";
     // tuner.histogram_bins [-]: 0 = the decision grid: one bin per ADC code up
     // to 8 bits, and above 8 bits the paper's 256 levels (each code's count

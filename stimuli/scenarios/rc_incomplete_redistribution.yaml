@@ -14,7 +14,7 @@
 #   sehdr run --config stimuli/scenarios/rc_incomplete_redistribution.yaml \
 #             --set switches.model=ideal --out out/ideal
 # The metric is rc::tone_curve_nonglobality (models/rc/tone_curve_metric.hpp);
-# testbenches/rc/test_rc_system.cpp measures it on a half-lit test scene.
+# testbenches/sc/test_rc_system.cpp measures it on a half-lit test scene.
 array: {width: 320, height: 240}
 switches:
   model: rc

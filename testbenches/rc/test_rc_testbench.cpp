@@ -1,6 +1,6 @@
 // The redistribution-timing testbench: separable step solution against the
 // 2-D solver, the bisected widths, and the docs/design.md §4 estimates (the
-// command's output contract: testbenches/app/test_redistribution_command.cpp).
+// command's output contract: testbenches/app/redistribution/test_redistribution_command.cpp).
 #include "rc/rc_redistributor.hpp"
 #include "rc/redistribution_testbench.hpp"
 #include "rc/step_response.hpp"

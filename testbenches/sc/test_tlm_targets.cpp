@@ -1,5 +1,5 @@
 // Every refused access of the frame path gets its precise TLM response and
-// changes nothing (register-map errors: testbenches/fpga).
+// changes nothing (register-map errors: testbenches/sc/test_fpga_registers.cpp).
 #include "app/sehdr_system.hpp"
 
 #include <catch2/catch.hpp>
@@ -70,7 +70,7 @@ TEST_CASE("FPGA pixel port: read, unmapped row, misaligned, wrong length and byt
     fpga.host.bind(host.socket);
     Poker chip("chip");
     chip.socket.bind(fpga.pixels);
-    Poker regs_master("regs_master");  // the register map is tested in testbenches/fpga
+    Poker regs_master("regs_master");  // the register map is tested in test_fpga_registers.cpp
     regs_master.script = [](Poker&) {};
     regs_master.socket.bind(fpga.regs);
     std::vector<tlm::tlm_response_status> got;

@@ -3,6 +3,5 @@
 sehdr_add_test(test_spice_netlist SOURCES test_spice_netlist.cpp LIBS sehdr_app)
 
 sehdr_add_test(test_spice_cli SOURCES test_spice_cli.cpp LIBS sehdr_app)
-target_include_directories(test_spice_cli PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/system)
 target_compile_definitions(test_spice_cli PRIVATE SEHDR_BINARY="$<TARGET_FILE:sehdr>")
 add_dependencies(test_spice_cli sehdr)
