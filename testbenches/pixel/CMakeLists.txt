@@ -3,6 +3,6 @@
 sehdr_add_test(test_pixel SOURCES test_pixel_architecture.cpp LIBS sehdr_pixel)
 
 sehdr_add_test(test_shared_va_system
-  SOURCES ${CMAKE_SOURCE_DIR}/testbenches/system/system_harness.cpp test_shared_va_system.cpp
+  SOURCES ${CMAKE_SOURCE_DIR}/testbenches/sc/system_harness.cpp test_shared_va_system.cpp
   LIBS sehdr_app)
-target_include_directories(test_shared_va_system PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/system)
+target_include_directories(test_shared_va_system PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/sc)

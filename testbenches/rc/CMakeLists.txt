@@ -1,6 +1,5 @@
-# Finite switch resistance: kernel tests, benchmark, and a stand-alone driver
-# of the redistribution testbench (for scripts/redistribution_sweep.py while
-# or where `sehdr redistribution` is not available).
+# Finite switch resistance: kernel tests and benchmark (the redistribution
+# command's tests are in testbenches/app/redistribution).
 sehdr_add_test(test_rc
   SOURCES
     test_rc_modal.cpp
@@ -13,16 +12,7 @@ sehdr_add_test(test_rc
     tone_curve_metric.cpp
   LIBS sehdr_rc)
 
-# The RC model through the full SystemC system (one simulation per TEST_CASE).
-sehdr_add_test(test_rc_system
-  SOURCES ${CMAKE_SOURCE_DIR}/testbenches/system/system_harness.cpp test_rc_system.cpp tone_curve_metric.cpp
-  LIBS sehdr_app)
-target_include_directories(test_rc_system PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/system)
-
 target_sources(sehdr-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench_rc.cpp)
 target_link_libraries(sehdr-bench PRIVATE sehdr_rc)
 target_include_directories(sehdr-bench PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/bench)
 
-add_executable(sehdr-redistribution redistribution_main.cpp)
-target_link_libraries(sehdr-redistribution PRIVATE sehdr_rc CLI11::CLI11)
-set_target_properties(sehdr-redistribution PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
