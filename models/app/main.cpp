@@ -10,6 +10,7 @@
 //   sehdr compare [--config F] [--set K=V]... --out DIR   HDR techniques side by side
 #include "app/compare_command.hpp"
 #include "app/exit_codes.hpp"
+#include "app/fork_server.hpp"
 #include "app/interrupts.hpp"
 #include "app/run_command.hpp"
 #include "app/sweep_command.hpp"
@@ -28,16 +29,12 @@
 // library prints before sc_main: hence a static initialiser.
 static const int quiet_banner = setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
 
-int sc_main(int argc, char* argv[])
+// The command line, after the once-per-process set-up of sc_main.  A sweep's
+// fork server (app/fork_server.hpp) runs it in each forked child.
+static int cli_main(int argc, char* argv[])
 {
-    (void)quiet_banner;
     // Before any thread starts: every later thread inherits the blocked signals.
     sehdr::app::install_interrupt_cleanup();
-    // OpenCV 4.6 refuses OpenEXR unless asked; the outputs and scene files need it.
-    setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 0);
-    sc_core::sc_set_time_resolution(1, sc_core::SC_PS);
-    sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
-    sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
 
     CLI::App app{"sehdr: SystemC model of a single-exposure HDR smart image sensor, its FPGA and host tuner"};
     app.require_subcommand(1);
@@ -85,6 +82,8 @@ int sc_main(int argc, char* argv[])
     cmd_sw->add_flag("--retry-failed", sw.retry_failed, "rerun the failed points too");
     cmd_sw->add_flag("--no-plots", sw.no_plots, "write sweep.csv only (no plots, no index page)");
     cmd_sw->add_flag("--quiet", sw.engine_opts.quiet, "no progress on stderr");
+    cmd_sw->add_flag("--fresh-processes", sw.engine_opts.fresh_processes,
+                     "local: exec every point's sehdr run afresh (default: fork a pre-started sehdr, same results)");
     cmd_sw->add_option("--sshlogin", sw.engine_opts.sshlogins, "parallel: passed to GNU parallel (repeatable)")
         ->allow_extra_args(false);
     cmd_sw->add_option("--partition", sw.engine_opts.partition, "slurm: sbatch --partition");
@@ -155,4 +154,16 @@ int sc_main(int argc, char* argv[])
     }
     if (*cmd_rd) return sehdr::app::report_failures([&] { return sehdr::rc::run_redistribution(rd); });
     return 2;
+}
+
+int sc_main(int argc, char* argv[])
+{
+    (void)quiet_banner;
+    // OpenCV 4.6 refuses OpenEXR unless asked; the outputs and scene files need it.
+    setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 0);
+    sc_core::sc_set_time_resolution(1, sc_core::SC_PS);
+    sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
+    sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+    if (argc == 2 && std::string(argv[1]) == sehdr::app::kForkServerArg) return sehdr::app::serve_forks(cli_main);
+    return cli_main(argc, argv);
 }

@@ -1,5 +1,6 @@
 #include "app/sweep_engines.hpp"
 
+#include "app/fork_server.hpp"
 #include "app/subprocess.hpp"
 #include "app/sweep_point.hpp"
 
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <unistd.h>
@@ -98,6 +100,9 @@ void run_local(const fs::path& dir, const std::vector<std::string>& ids, const E
     std::vector<std::thread> workers;
     for (int w = 0; w < jobs; ++w)
         workers.emplace_back([&] {
+            // One fork server per worker: it runs one point at a time (app/fork_server.hpp).
+            std::unique_ptr<ForkLauncher> launcher;
+            if (!o.fresh_processes) launcher = std::make_unique<ForkLauncher>();
             for (;;) {
                 if (stop_requested().load()) return;
                 const std::size_t i = next.fetch_add(1);
@@ -106,7 +111,7 @@ void run_local(const fs::path& dir, const std::vector<std::string>& ids, const E
                 bool finished = false;
                 std::string err;
                 try {
-                    finished = run_point(pd, &stop_requested(), threads);
+                    finished = run_point(pd, &stop_requested(), threads, launcher.get());
                 } catch (const std::exception& e) {
                     err = e.what();
                 }

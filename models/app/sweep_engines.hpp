@@ -17,6 +17,7 @@ struct EngineOptions {
     std::string partition, account, time_limit;  // slurm: passed through when given
     std::vector<std::string> sbatch_args; // slurm: further sbatch options, as given
     bool wait = false;                    // slurm: sbatch --wait, then gather
+    bool fresh_processes = false;         // local: exec every point afresh instead of forking a pre-started sehdr
 };
 
 // Set by SIGINT/SIGTERM while a sweep runs (install_stop_handlers).

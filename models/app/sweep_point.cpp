@@ -1,5 +1,6 @@
 #include "app/sweep_point.hpp"
 
+#include "app/fork_server.hpp"
 #include "app/subprocess.hpp"
 
 #include <fmt/format.h>
@@ -77,7 +78,7 @@ std::string last_message(const fs::path& stderr_file)
 
 }  // namespace
 
-bool run_point(const fs::path& point_dir_in, const std::atomic<bool>* cancel, int threads)
+bool run_point(const fs::path& point_dir_in, const std::atomic<bool>* cancel, int threads, ForkLauncher* launcher)
 {
     const fs::path point_dir = fs::absolute(point_dir_in);
     nlohmann::json j;
@@ -115,7 +116,7 @@ bool run_point(const fs::path& point_dir_in, const std::atomic<bool>* cancel, in
     const double timeout = j.value("timeout_s", 0.0);
     if (timeout > 0) opt.timeout = std::chrono::duration<double>(timeout);
     opt.cancel = cancel;
-    const SpawnResult r = run_process(argv, opt);
+    const SpawnResult r = launcher ? launcher->run(argv, opt) : run_process(argv, opt);
 
     // Ctrl-C on a terminal reaches the child too: a child killed by SIGINT or
     // SIGTERM while the sweep itself is being stopped is unfinished, not failed.

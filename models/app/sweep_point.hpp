@@ -15,6 +15,8 @@
 
 namespace sehdr::app {
 
+class ForkLauncher;
+
 struct PointStatus {
     bool ok = false;
     std::string error;   // one line, empty when ok
@@ -28,8 +30,10 @@ void write_point_dir(const std::filesystem::path& point_dir, const SweepSpec& sp
 // Runs the point's `sehdr run` and writes status.json.  Returns false, writing
 // nothing, when `cancel` stopped it (the point stays unfinished, a rerun redoes it).
 // `threads` > 0 sets run.threads (results do not depend on it) unless the spec sets it.
+// `launcher`: start the run by forking a pre-started `sehdr` (app/fork_server.hpp)
+// instead of a fresh exec; the same process, arguments and results.
 bool run_point(const std::filesystem::path& point_dir, const std::atomic<bool>* cancel = nullptr,
-               int threads = 0);
+               int threads = 0, ForkLauncher* launcher = nullptr);
 
 // status.json of a finished point; nullopt while unfinished.
 std::optional<PointStatus> read_point_status(const std::filesystem::path& point_dir);

@@ -1,0 +1,329 @@
+#include "app/fork_server.hpp"
+
+#include "app/interrupts.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <fcntl.h>
+#include <filesystem>
+#include <poll.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace sehdr::app {
+
+namespace {
+
+// The server's end of the socket, fixed so that the children know what to close.
+constexpr int kServerFd = 3;
+// Both ends are first moved above the standard streams and the server's fd.
+constexpr int kFirstFreeFd = 10;
+
+bool write_full(int fd, const void* data, std::size_t n)
+{
+    const char* p = static_cast<const char*>(data);
+    while (n > 0) {
+        const ssize_t w = ::send(fd, p, n, MSG_NOSIGNAL);  // a dead peer is an error, not SIGPIPE
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) return false;
+        p += w;
+        n -= std::size_t(w);
+    }
+    return true;
+}
+
+bool read_full(int fd, void* data, std::size_t n)
+{
+    char* p = static_cast<char*>(data);
+    while (n > 0) {
+        const ssize_t r = ::read(fd, p, n);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) return false;
+        p += r;
+        n -= std::size_t(r);
+    }
+    return true;
+}
+
+// A request: a count, then each field as a length and its bytes.
+bool send_fields(int fd, const std::vector<std::string>& fields)
+{
+    std::string msg;
+    const auto put = [&](std::uint32_t v) { msg.append(reinterpret_cast<const char*>(&v), sizeof v); };
+    put(std::uint32_t(fields.size()));
+    for (const auto& f : fields) {
+        put(std::uint32_t(f.size()));
+        msg += f;
+    }
+    return write_full(fd, msg.data(), msg.size());
+}
+
+bool read_fields(int fd, std::vector<std::string>& fields)
+{
+    std::uint32_t n = 0;
+    if (!read_full(fd, &n, sizeof n) || n > 100000) return false;
+    fields.assign(n, std::string());
+    for (auto& f : fields) {
+        std::uint32_t len = 0;
+        if (!read_full(fd, &len, sizeof len) || len > (1u << 24)) return false;
+        f.resize(len);
+        if (len > 0 && !read_full(fd, f.data(), len)) return false;
+    }
+    return true;
+}
+
+// Request layout: stdout file, stderr file ("" = inherit; equal = shared),
+// stdin "null" or "inherit", working directory ("" = the server's), argv...
+constexpr std::size_t kHeaderFields = 4;
+
+int open_out(const std::string& path)
+{
+    return ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+}
+
+[[noreturn]] void child_fail(const std::string& what)
+{
+    const std::string msg = fmt::format("sehdr: error: {}: {}\n", what, std::strerror(errno));
+    (void)!::write(2, msg.data(), msg.size());
+    _exit(127);
+}
+
+// In the forked child: the same start a posix_spawn of `sehdr` would give
+// (streams, working directory, default signal handling), then the command line.
+[[noreturn]] void run_child(std::vector<std::string>& f, const CliMain& cli_main)
+{
+    ::close(kServerFd);
+    struct sigaction sa {};
+    sa.sa_handler = SIG_DFL;
+    sigemptyset(&sa.sa_mask);
+    for (int sig : {SIGINT, SIGHUP, SIGTERM, SIGPIPE}) sigaction(sig, &sa, nullptr);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+
+    if (f[2] == "null") {
+        const int in = ::open("/dev/null", O_RDONLY);
+        if (in < 0) child_fail("cannot open /dev/null");
+        ::dup2(in, 0);
+        ::close(in);
+    }
+    if (!f[0].empty()) {
+        const int out = open_out(f[0]);
+        if (out < 0) child_fail("cannot write " + f[0]);
+        ::dup2(out, 1);
+        ::close(out);
+    }
+    if (!f[1].empty()) {
+        if (f[1] == f[0]) {
+            ::dup2(1, 2);
+        } else {
+            const int err = open_out(f[1]);
+            if (err < 0) child_fail("cannot write " + f[1]);
+            ::dup2(err, 2);
+            ::close(err);
+        }
+    }
+    if (!f[3].empty() && ::chdir(f[3].c_str()) != 0) child_fail("cannot enter " + f[3]);
+
+    std::vector<char*> argv;
+    for (std::size_t i = kHeaderFields; i < f.size(); ++i) argv.push_back(f[i].data());
+    argv.push_back(nullptr);
+    int rc = 1;
+    try {
+        rc = cli_main(int(argv.size()) - 1, argv.data());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "sehdr: error: %s\n", e.what());
+    } catch (...) {
+        std::fprintf(stderr, "sehdr: error: unknown exception\n");
+    }
+    // As when sc_main returns in a fresh process: exit handlers, static
+    // destructors and the flush of the standard streams.
+    std::exit(rc);
+}
+
+}  // namespace
+
+int serve_forks(const CliMain& cli_main)
+{
+    // A Ctrl-C on the terminal reaches the whole process group: the children
+    // handle it (they clean up their partial outputs); the server lives on to
+    // report how they ended, and stops when the sweep closes its socket.
+    std::signal(SIGINT, SIG_IGN);
+    std::signal(SIGHUP, SIG_IGN);
+    std::vector<std::string> fields;
+    while (read_fields(kServerFd, fields)) {
+        if (fields.size() <= kHeaderFields) return 2;
+        const pid_t pid = ::fork();
+        if (pid == 0) run_child(fields, cli_main);
+        const std::int32_t reply = pid > 0 ? std::int32_t(pid) : -std::int32_t(errno);
+        if (!write_full(kServerFd, &reply, sizeof reply)) return 1;
+        if (pid < 0) continue;
+        int status = 0;
+        while (::waitpid(pid, &status, 0) < 0)
+            if (errno != EINTR) return 1;
+        const std::int32_t st = status;
+        if (!write_full(kServerFd, &st, sizeof st)) return 1;
+    }
+    return 0;
+}
+
+ForkLauncher::~ForkLauncher() { stop(); }
+
+bool ForkLauncher::start()
+{
+    int sv[2];
+    if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) return false;
+    int mine = ::fcntl(sv[0], F_DUPFD_CLOEXEC, kFirstFreeFd);
+    int theirs = ::fcntl(sv[1], F_DUPFD_CLOEXEC, kFirstFreeFd);
+    ::close(sv[0]);
+    ::close(sv[1]);
+    if (mine < 0 || theirs < 0) {
+        if (mine >= 0) ::close(mine);
+        if (theirs >= 0) ::close(theirs);
+        return false;
+    }
+    // The very program this sweep runs, even if its file was replaced since.
+    const std::string self =
+        std::filesystem::exists("/proc/self/exe") ? "/proc/self/exe" : self_executable().string();
+    std::vector<std::string> args_s = {self, kForkServerArg};
+    std::vector<char*> args;
+    for (auto& a : args_s) args.push_back(a.data());
+    args.push_back(nullptr);
+
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, theirs, kServerFd);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    sigset_t all, none;
+    sigfillset(&all);
+    sigemptyset(&none);
+    posix_spawnattr_setsigdefault(&attr, &all);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+    pid_t pid = -1;
+    int rc = 0;
+    {
+        InterruptGuard hold;  // an interrupt kills the server too
+        rc = posix_spawn(&pid, args[0], &fa, &attr, args.data(), environ);
+        if (rc == 0) note_child(pid);
+    }
+    posix_spawnattr_destroy(&attr);
+    posix_spawn_file_actions_destroy(&fa);
+    ::close(theirs);
+    if (rc != 0) {
+        ::close(mine);
+        return false;
+    }
+    server_ = pid;
+    to_server_ = from_server_ = mine;
+    return true;
+}
+
+void ForkLauncher::stop()
+{
+    if (server_ <= 0) return;
+    ::close(to_server_);  // end of file: the server exits
+    to_server_ = from_server_ = -1;
+    int status = 0;
+    while (::waitpid(server_, &status, 0) < 0 && errno == EINTR) {
+    }
+    forget_child(server_);
+    server_ = -1;
+}
+
+SpawnResult ForkLauncher::run(const std::vector<std::string>& argv, const SpawnOptions& opt)
+{
+    if (argv.empty() || !opt.extra_env.empty() || failed_) return run_process(argv, opt);
+    if (server_ <= 0 && !start()) {
+        failed_ = true;
+        return run_process(argv, opt);
+    }
+    std::vector<std::string> fields = {opt.stdout_file ? opt.stdout_file->string() : std::string(),
+                                       opt.stderr_file ? opt.stderr_file->string() : std::string(),
+                                       opt.stdin_null ? "null" : "inherit",
+                                       opt.cwd ? opt.cwd->string() : std::string()};
+    fields.insert(fields.end(), argv.begin(), argv.end());
+
+    SpawnResult r;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::int32_t pid = 0;
+    {
+        InterruptGuard hold;  // registered before any interrupt is handled, as run_process does
+        if (!send_fields(to_server_, fields) || !read_full(from_server_, &pid, sizeof pid)) {
+            pid = 0;
+        } else if (pid > 0) {
+            note_child(pid);
+        }
+    }
+    if (pid == 0) {  // the server died between two points: a fresh one next time, this one as before
+        stop();
+        return run_process(argv, opt);
+    }
+    if (pid < 0) {
+        r.error = fmt::format("fork: {}", std::strerror(-pid));
+        return r;
+    }
+    r.started = true;
+
+    std::int32_t status = 0;
+    bool term_sent = false, have_status = false;
+    std::chrono::steady_clock::time_point term_time;
+    const bool watch = opt.timeout || opt.cancel;
+    for (;;) {
+        pollfd p{from_server_, POLLIN, 0};
+        const int n = ::poll(&p, 1, watch ? 20 : -1);
+        if (n < 0 && errno != EINTR) break;
+        if (n > 0) {
+            have_status = read_full(from_server_, &status, sizeof status);
+            break;
+        }
+        const auto now = std::chrono::steady_clock::now();
+        if (!term_sent && opt.cancel && opt.cancel->load()) {
+            ::kill(pid, SIGTERM);
+            term_sent = true;
+            term_time = now;
+            r.cancelled = true;
+        } else if (!term_sent && opt.timeout && now - t0 > *opt.timeout) {
+            ::kill(pid, SIGTERM);
+            term_sent = true;
+            term_time = now;
+            r.timed_out = true;
+        } else if (term_sent && now - term_time > std::chrono::seconds(2)) {
+            ::kill(pid, SIGKILL);
+        }
+    }
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!have_status) {
+        // The server went away while the child ran: its end is unknown; make sure it ends.
+        ::kill(pid, SIGKILL);
+        forget_child(pid);
+        stop();
+        if (opt.cancel && opt.cancel->load()) {
+            r.cancelled = true;
+            return r;
+        }
+        r.started = false;
+        r.error = "the fork server ended while the point ran";
+        return r;
+    }
+    forget_child(pid);
+    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+    return r;
+}
+
+}  // namespace sehdr::app
