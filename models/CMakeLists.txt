@@ -56,6 +56,7 @@ add_library(sehdr_app STATIC
   app/spice_command.cpp
   app/interrupts.cpp
   app/fork_server.cpp  # sweep points forked from a pre-started sehdr
+  app/startup_cache.cpp
 )
 target_link_libraries(sehdr_app PUBLIC sehdr_sc sehdr_rc sehdr_noise opencv_imgcodecs nlohmann_json::nlohmann_json TBB::tbb)
 target_link_libraries(sehdr_app PUBLIC sehdr_quality opencv_photo)  # sehdr compare

@@ -139,4 +139,29 @@ cv::Mat_<double> make_builtin(const std::string& name, int width, int height, st
         fmt::format("scene.file = builtin:{}: unknown builtin scene (known: {})", name, list));
 }
 
+namespace {
+BuiltinMemo& memo()
+{
+    static BuiltinMemo m;
+    return m;
+}
+}  // namespace
+
+void set_builtin_memo(BuiltinMemo m) { memo() = std::move(m); }
+
+cv::Mat_<double> make_builtin_memoized(const std::string& name, int width, int height, std::uint64_t seed,
+                                       const BuiltinParams& p)
+{
+    if (!memo()) return make_builtin(name, width, height, seed, p);
+    // Every input, values as exact hexadecimal floats.  A key is only ever
+    // stored after make_builtin accepted these parameters.
+    const std::string key =
+        fmt::format("builtin:{} {}x{} seed={} span_db={:a} steps={} log_sigma={:a} correlation_px={:a} "
+                    "bright_fraction={:a} texture_sigma={:a}",
+                    name, width, height, seed, p.span_db, p.steps, p.log_sigma, p.correlation_px, p.bright_fraction,
+                    p.texture_sigma);
+    static_assert(sizeof(BuiltinParams) == 6 * sizeof(double), "a new BuiltinParams field belongs in the memo key");
+    return memo()(key, width, height, [&] { return make_builtin(name, width, height, seed, p); });
+}
+
 }  // namespace sehdr::stimuli

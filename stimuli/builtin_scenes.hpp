@@ -6,6 +6,8 @@
 // kSyntheticPeak_cd_m2), so they serve `relative` and `luminance` units alike.
 #pragma once
 
+#include <functional>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,6 +30,16 @@ bool is_builtin(const std::string& file, std::string* name = nullptr);
 // scene.builtin.* key for an invalid parameter.
 cv::Mat_<double> make_builtin(const std::string& name, int width, int height, std::uint64_t seed,
                               const BuiltinParams& p);
+
+// Optional process-wide memo for make_builtin (a start-up cache): given a key
+// naming the generator and every input, and the generator itself, it returns
+// the width x height plane (the generator's own, or the same bytes kept from an earlier run).
+using BuiltinMemo = std::function<cv::Mat_<double>(const std::string& key, int width, int height,
+                                                   const std::function<cv::Mat_<double>()>& generate)>;
+void set_builtin_memo(BuiltinMemo memo);  // empty: generate every time
+// make_builtin through the memo when one is set.
+cv::Mat_<double> make_builtin_memoized(const std::string& name, int width, int height, std::uint64_t seed,
+                                       const BuiltinParams& p);
 
 // Individual generators (parameters already validated).
 cv::Mat_<double> room_scene(int width, int height, std::uint64_t seed);

@@ -139,7 +139,7 @@ std::unique_ptr<StimulusSource> make_stimulus(const SceneConfig& c, int width, i
                                  "the limit of {} pixels",
                                  seq.pan.origin, w, h, max_scene_pixels));
         }
-        planes.push_back(make_builtin(builtin, w, h, c.seed, c.builtin));
+        planes.push_back(make_builtin_memoized(builtin, w, h, c.seed, c.builtin));
         names.push_back(c.file);
     } else {
         planes.push_back(place(load_scene_file(c.file, "scene.file"), c, width, height,

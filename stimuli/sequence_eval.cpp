@@ -121,13 +121,17 @@ public:
         const int n = static_cast<int>(planes_.size());
         const int b = index < n ? index : (seq_.after_end == "hold" ? n - 1 : index % n);
         FrameStimulus fs;
+        const double g = illumination_gain(seq_.illumination, index);
+        bool changed = g != 1.0 || !seq_.spots.empty();
+        for (const RegionLight& l : seq_.lights) changed |= index >= l.on && (l.off < 0 || index < l.off);
         if (seq_.pan.enabled) {
             const Offset o = pan_offset(seq_.pan, index);
             fs.photocurrent_a = window_area(planes_[b], o.x, o.y, w_, h_);
         } else {
-            fs.photocurrent_a = planes_[b].clone();
+            // A frame left as loaded shares the plane (callers only read it): a
+            // still scene costs no copy per frame.
+            fs.photocurrent_a = changed ? planes_[b].clone() : planes_[b];
         }
-        const double g = illumination_gain(seq_.illumination, index);
         if (g != 1.0) fs.photocurrent_a *= g;
         for (const RegionLight& l : seq_.lights)
             if (index >= l.on && (l.off < 0 || index < l.off)) fs.photocurrent_a(cv::Rect(l.x, l.y, l.w, l.h)) *= l.gain;

@@ -30,7 +30,8 @@ struct GainSegment {
 
 struct FrameStimulus {
     // Large-photodiode photocurrent per pixel (A); rows = height, cols = width;
-    // finite, >= 0.
+    // finite, >= 0.  May share the source's own plane (a still frame is not
+    // copied): read it, or clone it before writing into it.
     cv::Mat_<double> photocurrent_a;
     // Multiplies the whole plane within the frame: first t_start_s = 0, strictly
     // increasing; {{0, 1}} when the illumination is constant.  Segment k holds

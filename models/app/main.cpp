@@ -50,6 +50,8 @@ static int cli_main(int argc, char* argv[])
     cmd_run->add_option("--vcd", run.vcd, "VCD file: any path; relative paths are inside --out");
     cmd_run->add_flag("--quiet", run.quiet, "no progress on stderr");
     cmd_run->add_flag("--check", run.check, "validate the configuration and load the scene, then stop");
+    cmd_run->add_option("--start-cache", run.start_cache,
+                        "reuse the builtin scene and default probe choice computed by earlier runs in this directory (same outputs)");
 
     sehdr::rc::RedistributionArgs rd;
     auto* cmd_rd = app.add_subcommand("redistribution", "RC redistribution timing testbench (step test)");

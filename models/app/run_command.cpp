@@ -5,6 +5,8 @@
 #include "app/output_dir.hpp"
 #include "app/run_outputs.hpp"
 #include "app/sehdr_system.hpp"
+#include "app/startup_cache.hpp"
+#include "stimuli/builtin_scenes.hpp"
 #include "stimuli/stimulus.hpp"
 
 #include <fmt/format.h>
@@ -12,6 +14,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 
 namespace sehdr::app {
@@ -59,6 +62,25 @@ std::string params_markdown()
     return reg.markdown_table();
 }
 
+void use_startup_cache(const std::filesystem::path& dir)
+{
+    set_startup_cache_dir(dir);
+    if (!startup_cache().enabled()) return;
+    stimuli::set_builtin_memo([](const std::string& key, int width, int height,
+                                 const std::function<cv::Mat_<double>()>& generate) {
+        const auto& cache = startup_cache();
+        // The payload is the plane's doubles as they were generated, read into the plane itself.
+        cv::Mat_<double> m(height, width);
+        const std::size_t bytes = m.total() * sizeof(double);
+        if (cache.get_into(key, [&](std::size_t n) { return n == bytes ? reinterpret_cast<char*>(m.data) : nullptr; }))
+            return m;
+        m = generate();
+        if (m.isContinuous() && m.rows == height && m.cols == width)
+            cache.put(key, std::string(reinterpret_cast<const char*>(m.data), m.total() * sizeof(double)));
+        return m;
+    });
+}
+
 int run_simulation(const RunArgs& args)
 {
     const auto wall0 = std::chrono::steady_clock::now();
@@ -79,6 +101,7 @@ int run_simulation(const RunArgs& args)
         if (cfg.scene.sequence.frame_period_s == 0)
             cfg.scene.sequence.frame_period_s = cfg.core.sequencer.frame_period_s;
         t_configured = std::chrono::steady_clock::now();
+        if (!args.start_cache.empty()) use_startup_cache(args.start_cache);
         source = stimuli::make_stimulus(cfg.scene, cfg.core.array.width, cfg.core.array.height);
         t_scene = std::chrono::steady_clock::now();
         if (args.check) {

@@ -1,6 +1,7 @@
 // `sehdr run`: one simulation of the closed loop, with every output.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,11 @@ struct RunArgs {
     std::string vcd;                  // empty = output.vcd
     bool quiet = false;
     bool check = false;               // validate config and scene, simulate nothing
+    std::string start_cache;          // directory of the start-up cache (app/startup_cache.hpp); empty = none
 };
+
+// Makes this process use the start-up cache in `dir` (builtin scenes, default probes).
+void use_startup_cache(const std::filesystem::path& dir);
 
 // The embedded default scenario (YAML), applied when no --config is given.  Its
 // extras (scenario.*) follow the array size: apply_scenario_extras.

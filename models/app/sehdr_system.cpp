@@ -1,6 +1,7 @@
 #include "app/sehdr_system.hpp"
 
 #include "app/rc_solver.hpp"
+#include "app/startup_cache.hpp"
 
 #include "kernels/closed_form.hpp"
 #include "noise/noise_model.hpp"
@@ -8,11 +9,14 @@
 #include "rc/mismatch_redistributor.hpp"
 #include "rc/rc_redistributor.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
 #include <numeric>
+#include <sstream>
 
 namespace sehdr::app {
 
@@ -159,12 +163,37 @@ void sehdr_system::add_default_probes(const stimuli::StimulusSource& source, dou
     in.gain.clear();
     for (const auto& g : stim.gain) in.gain.emplace_back(g.t_start_s, g.gain);
     if (in.gain.empty() || in.gain.front().first > 0) in.gain.insert(in.gain.begin(), {0.0, 1.0});
+    const double v_top = cfg_.core.adc.v_sat_v;  // Vpx at or below it reads the top code
+    // The choice is a pure function of these inputs: a sweep's points share it
+    // through the start-up cache (app/startup_cache.hpp).
+    std::string key;
+    const auto& cache = startup_cache();
+    if (cache.enabled()) {
+        const auto& e = in.e;
+        static_assert(sizeof(kernels::ElectricalParams) == 9 * sizeof(double),
+                      "a new ElectricalParams field belongs in the probe cache key");
+        key = fmt::format("default probes v1 plane={} step={} t_tuned={} t_max={} pulse={} v_top={} c_px={} e={},{},{},{},"
+                          "{},{},{},{},{} gain=",
+                          key_plane(I), s, key_real(t_tuned), key_real(in.t_max_s), key_real(in.pulse_width_s),
+                          key_real(v_top), key_real(cfg_.core.pixel.c_px_f), key_real(e.v_reset_v),
+                          key_real(e.v_mid_v), key_real(e.va_floor_v), key_real(e.vpx_floor_v), key_real(e.c_px_f),
+                          key_real(e.c_a_f), key_real(e.m), key_real(e.hysteresis_v), key_real(e.buffer_delay_s));
+        for (const auto& [t, g] : in.gain) key += key_real(t) + ":" + key_real(g) + ";";
+        if (const auto hit = cache.get(key)) {
+            std::istringstream ss(*hit);
+            int d = -1, m = -1, b = -1;
+            if (ss >> d >> m >> b && d >= 0 && m >= 0 && b >= 0 && std::max({d, m, b}) < int(I.total())) {
+                for (const auto& [name, i] : {std::pair<const char*, int>{"dark", d}, {"mid", m}, {"bright", b}})
+                    chip.add_probe(name, (i % I.cols) * s, (i / I.cols) * s);
+                return;
+            }
+        }
+    }
     in.t_adj_s = 0;
     const auto global = kernels::closed_form_frame(in);
     in.t_adj_s = t_tuned;
     const auto tuned = kernels::closed_form_frame(in);
     const double mean = cv::mean(I)[0];
-    const double v_top = cfg_.core.adc.v_sat_v;  // Vpx at or below it reads the top code
     int dark = -1, dark_any = 0, mid = 0, bright = -1, brightest = 0;
     double best_gain = -1, best_gain_any = -1, best_dist = std::numeric_limits<double>::infinity();
     const double* v = I[0];  // continuous plane
@@ -179,6 +208,7 @@ void sehdr_system::add_default_probes(const stimuli::StimulusSource& source, dou
     }
     if (dark < 0) dark = dark_any;
     if (bright < 0) bright = brightest;
+    if (!key.empty()) cache.put(key, fmt::format("{} {} {}\n", dark, mid, bright));
     for (const auto& [name, i] : {std::pair<const char*, int>{"dark", dark}, {"mid", mid}, {"bright", bright}})
         chip.add_probe(name, (i % I.cols) * s, (i / I.cols) * s);
 }

@@ -123,6 +123,7 @@ int sweep(const SweepArgs& a)
         write_file_atomic(dir / "sweep.json", sweep_json(spec, a).dump(2) + "\n");
     }
 
+    fs::create_directories(dir / "cache");  // the points' start-up cache (app/startup_cache.hpp)
     std::vector<std::string> todo;
     int already = 0;
     for (const auto& p : spec.points) {

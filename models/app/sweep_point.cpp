@@ -103,6 +103,9 @@ bool run_point(const fs::path& point_dir_in, const std::atomic<bool>* cancel, in
         }
     const fs::path out = point_dir / "out";
     argv.insert(argv.end(), {"--out", out.string(), "--quiet"});
+    // The sweep's start-up cache: points share their scene and probe choice (same outputs).
+    const fs::path cache = point_dir.parent_path().parent_path() / "cache";
+    if (std::error_code ec; fs::is_directory(cache, ec)) argv.insert(argv.end(), {"--start-cache", cache.string()});
 
     std::error_code ec;
     fs::remove_all(out, ec);  // a previous, interrupted attempt
