@@ -10,11 +10,14 @@ namespace sehdr::stimuli {
 double span_db(const cv::Mat_<double>& plane)
 {
     double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
-    for (auto it = plane.begin(); it != plane.end(); ++it) {
-        const double v = *it;
-        if (!(v > 0.0) || !std::isfinite(v)) continue;
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
+    for (int y = 0; y < plane.rows; ++y) {  // row pointers: a Mat iterator seeks per element
+        const double* row = plane[y];
+        for (int x = 0; x < plane.cols; ++x) {
+            const double v = row[x];
+            if (!(v > 0.0) || !std::isfinite(v)) continue;
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
     }
     return hi > 0.0 ? 20.0 * std::log10(hi / lo) : 0.0;
 }

@@ -14,7 +14,9 @@
 #include <exception>
 #include <fcntl.h>
 #include <filesystem>
+#include <malloc.h>
 #include <poll.h>
+#include <sys/mman.h>
 #include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -153,6 +155,26 @@ int open_out(const std::string& path)
     std::exit(rc);
 }
 
+// Page faults are most of a short run's cost outside its simulation (a run
+// touches ~20 MB of fresh planes, 4 kB a fault).  The children's large
+// allocations are steered to one heap region advised for transparent huge
+// pages (2 MB a fault), reserved here but left untouched, so that fork copies
+// nothing of it: the children's heap grows into it (no mmap per plane, no trim
+// back to the kernel).  Where the kernel gives no huge pages it is the usual heap.
+void prepare_children_heap()
+{
+    constexpr std::size_t reserve = std::size_t(256) << 20;  // address space, not memory
+    mallopt(M_MMAP_THRESHOLD, int(reserve / 4));
+    mallopt(M_TRIM_THRESHOLD, int(reserve));
+    mallopt(M_TOP_PAD, int(reserve));
+    void* grow = malloc(std::size_t(1) << 20);  // extends the heap by this and the top pad
+    const auto huge = std::uintptr_t(2) << 20;
+    const auto start = (reinterpret_cast<std::uintptr_t>(grow) + huge - 1) & ~(huge - 1);
+    free(grow);  // untouched beyond its first page: nothing for fork to copy
+    const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
+    if (end > start) madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
+}
+
 }  // namespace
 
 int serve_forks(const CliMain& cli_main)
@@ -162,6 +184,7 @@ int serve_forks(const CliMain& cli_main)
     // report how they ended, and stops when the sweep closes its socket.
     std::signal(SIGINT, SIG_IGN);
     std::signal(SIGHUP, SIG_IGN);
+    prepare_children_heap();
     std::vector<std::string> fields;
     while (read_fields(kServerFd, fields)) {
         if (fields.size() <= kHeaderFields) return 2;
