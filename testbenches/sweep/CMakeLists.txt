@@ -4,3 +4,7 @@ sehdr_add_test(test_sweep_cli SOURCES test_sweep_cli.cpp LIBS sehdr_app)
 target_include_directories(test_sweep_cli PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/system)
 target_compile_definitions(test_sweep_cli PRIVATE SEHDR_BINARY="$<TARGET_FILE:sehdr>" SEHDR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_sweep_cli sehdr)
+sehdr_add_test(test_sweep_startup SOURCES test_sweep_startup.cpp LIBS sehdr_app)  # fork server, start-up cache
+target_include_directories(test_sweep_startup PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/system)
+target_compile_definitions(test_sweep_startup PRIVATE SEHDR_BINARY="$<TARGET_FILE:sehdr>" SEHDR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_sweep_startup sehdr)
