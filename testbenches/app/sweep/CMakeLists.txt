@@ -3,3 +3,7 @@ target_compile_definitions(test_sweep_spec PRIVATE SEHDR_SOURCE_DIR="${CMAKE_SOU
 sehdr_add_test(test_sweep_cli SOURCES test_sweep_cli.cpp LIBS sehdr_app)
 target_compile_definitions(test_sweep_cli PRIVATE SEHDR_BINARY="$<TARGET_FILE:sehdr>" SEHDR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_sweep_cli sehdr)
+sehdr_add_test(test_sweep_startup SOURCES test_sweep_startup.cpp LIBS sehdr_app)  # fork server, start-up cache
+target_include_directories(test_sweep_startup PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/sc)
+target_compile_definitions(test_sweep_startup PRIVATE SEHDR_BINARY="$<TARGET_FILE:sehdr>" SEHDR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_sweep_startup sehdr)
