@@ -90,21 +90,35 @@ struct ProbeSample {
     bool buf;
 };
 
+// One buffer transition of a window pixel (model: the probe's buffer output).
+struct BufferEvent {
+    std::uint64_t t_ps;
+    bool on;
+};
+
 class spice_recorder : public sc_core::sc_module {
 public:
     sc_core::sc_in<bool> rst, gl_en;
     ControlEdges rst_edges, gl_edges;
     std::vector<ProbeSample> samples;
+    std::vector<std::vector<BufferEvent>> events;  // per event probe (raster order of the window)
 
     SC_HAS_PROCESS(spice_recorder);
-    spice_recorder(sc_core::sc_module_name nm, const sc::sensor_chip& chip, double sample_period_s)
-        : sc_core::sc_module(nm), rst("rst"), gl_en("gl_en"), chip_(chip), period_(sample_period_s)
+    // Probes [0, shown) are sampled for the overlay; probes [shown, shown + n_events) are one per
+    // window pixel, whose buffer transitions are recorded.
+    spice_recorder(sc_core::sc_module_name nm, const sc::sensor_chip& chip, double sample_period_s, std::size_t shown,
+                   std::size_t n_events)
+        : sc_core::sc_module(nm), rst("rst"), gl_en("gl_en"), events(n_events), chip_(chip), period_(sample_period_s),
+          shown_(shown)
     {
         SC_METHOD(on_rst);
         sensitive << rst;
         dont_initialize();
         SC_METHOD(on_gl);
         sensitive << gl_en;
+        dont_initialize();
+        SC_METHOD(on_buffers);
+        for (std::size_t i = 0; i < n_events; ++i) sensitive << chip.probe_buffer(shown + i);
         dont_initialize();
         SC_THREAD(sampler);
     }
@@ -113,6 +127,13 @@ private:
     static std::uint64_t now_ps() { return sc_core::sc_time_stamp().value(); }  // resolution is 1 ps
     void on_rst() { rst_edges.edges.emplace_back(now_ps(), rst.read()); }
     void on_gl() { gl_edges.edges.emplace_back(now_ps(), gl_en.read()); }
+    void on_buffers()
+    {
+        for (std::size_t i = 0; i < events.size(); ++i) {
+            const auto& b = chip_.probe_buffer(shown_ + i);
+            if (b.event()) events[i].push_back({now_ps(), b.read()});
+        }
+    }
     void sampler()
     {
         const sc_core::sc_time period(period_, sc_core::SC_SEC);
@@ -122,11 +143,14 @@ private:
             sc_core::wait(sc_core::SC_ZERO_TIME);
             sc_core::wait(sc_core::SC_ZERO_TIME);
             const double t = sc_core::sc_time_stamp().to_seconds();
-            for (const auto& p : chip_.probes()) samples.push_back({t, p.name, p.va_v, p.vpx_v, p.buffer_on});
+            const auto all = chip_.probes();
+            for (std::size_t i = 0; i < std::min(shown_, all.size()); ++i)
+                samples.push_back({t, all[i].name, all[i].va_v, all[i].vpx_v, all[i].buffer_on});
         }
     }
     const sc::sensor_chip& chip_;
     double period_;
+    std::size_t shown_;
 };
 
 double self_cpu_s()
@@ -143,6 +167,7 @@ struct ModelResult {
     cv::Mat_<double> vpx, va, tint, i_px, i_a, c_a, vth;
     ControlEdges rst, gl;
     std::vector<ProbeSample> samples;
+    std::vector<std::vector<BufferEvent>> events;  // per window pixel, raster order
     std::vector<sc::sensor_chip::ProbeView> probes;
 };
 
@@ -154,12 +179,17 @@ ModelResult simulate_model(const FullConfig& cfg, const stimuli::StimulusSource&
     sehdr_system top("sehdr", cfg, source);
     top.chip.keep_va_plane = true;
     top.add_default_probes(source, cfg.core.sequencer.t_max_s);
+    const std::size_t shown = top.chip.probes().size();
+    const int w = cfg.core.array.width, h = cfg.core.array.height;
+    // One more probe per pixel: probes mirror the plane pass exactly and their buffer outputs
+    // switch at the exact crossing times (1 ps), so they time every pixel's transitions.
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) top.chip.add_probe(fmt::format("ev_{}_{}", x, y), x, y);
     const double sample_s = cfg.core.sequencer.t_max_s / kOutPointsPerFrame;
     top.chip.vcd_sample_period_s = sample_s;
-    spice_recorder rec("spice_recorder", top.chip, sample_s);
+    spice_recorder rec("spice_recorder", top.chip, sample_s, shown, std::size_t(w) * std::size_t(h));
     rec.rst(top.rst);
     rec.gl_en(top.gl_en);
-    const int w = cfg.core.array.width, h = cfg.core.array.height;
     int done = 0;
     top.chip.on_analog_frame = [&](const sc::AnalogFrame& a) {
         const double t = sc_core::sc_time_stamp().to_seconds();
@@ -192,7 +222,9 @@ ModelResult simulate_model(const FullConfig& cfg, const stimuli::StimulusSource&
     m.rst = rec.rst_edges;
     m.gl = rec.gl_edges;
     m.samples = std::move(rec.samples);
+    m.events = std::move(rec.events);
     m.probes = top.chip.probes();
+    m.probes.resize(shown);
     m.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     m.cpu_s = self_cpu_s() - cpu0;
     return m;
@@ -250,6 +282,46 @@ Diff compare(const cv::Mat_<double>& a, const cv::Mat_<double>& b)
     return d;
 }
 
+// Buffer transitions of one pixel in ngspice, from the output grid: each grid interval in which
+// the buffer output `en` passes 1/2 holds one transition.  It is dated where Va passes the
+// threshold of that direction inside the interval: Va is a ramp there, or two ramps meeting at a
+// GL_EN falling edge (the left one extended from the previous interval).  At a jump (a rising
+// edge of GL_EN or RST inside the interval: Va reaches the mean or Vrst within nanoseconds) it
+// is dated at the edge.
+std::vector<double> spice_transitions(const std::vector<double>& t, const std::vector<double>& en,
+                                      const std::vector<double>& va, double fall_v, double rise_v,
+                                      const std::vector<double>& jumps_s, const std::vector<double>& kinks_s,
+                                      double edge_s, std::vector<bool>& on_after)
+{
+    std::vector<double> out;
+    on_after.clear();
+    const auto crossing = [](double t0, double v0, double t1, double v1, double v) {
+        const double d = v0 - v1;
+        const double f = d != 0 ? (v0 - v) / d : -1;
+        return (f >= 0 && f <= 1) ? t0 + f * (t1 - t0) : NAN;
+    };
+    for (std::size_t k = 1; k < t.size(); ++k) {
+        const bool a = en[k - 1] >= 0.5, b = en[k] >= 0.5;
+        if (a == b) continue;
+        const double v = b ? rise_v : fall_v;
+        double tc = NAN;
+        for (double te : jumps_s)
+            if (te > t[k - 1] - edge_s && te <= t[k] + edge_s) tc = te;  // the ramp may start before t[k]
+        for (double te : kinks_s)
+            if (std::isnan(tc) && k >= 2 && te > t[k - 1] && te < t[k]) {
+                const double v_te = va[k - 1] + (va[k - 1] - va[k - 2]) / (t[k - 1] - t[k - 2]) * (te - t[k - 1]);
+                tc = crossing(t[k - 1], va[k - 1], te, v_te, v);
+                if (std::isnan(tc)) tc = crossing(te, v_te, t[k], va[k], v);
+            }
+        if (std::isnan(tc)) tc = crossing(t[k - 1], va[k - 1], t[k], va[k], v);
+        // Va does not pass the threshold in this interval: date the output's own crossing.
+        if (std::isnan(tc)) tc = t[k - 1] + (en[k - 1] - 0.5) / (en[k - 1] - en[k]) * (t[k] - t[k - 1]);
+        out.push_back(tc);
+        on_after.push_back(b);
+    }
+    return out;
+}
+
 }  // namespace
 
 int run_spice_command(const SpiceArgs& args)
@@ -267,7 +339,15 @@ int run_spice_command(const SpiceArgs& args)
         register_all(reg, cfg);
         load_config_source(reg, args.config_file);
         for (const auto& s : args.sets) reg.set_assignment(s);
-        validate_all(cfg);
+        {
+            // The configured sensor's checks apply (its timeline is the netlist's: readout of all
+            // rows included), except the host link's throughput: only the window is simulated, and
+            // the link carries the window's frames; it is checked on the window below.
+            FullConfig sensor = cfg;
+            sensor.host.link_latency_s = 0;
+            sensor.host.link_bandwidth_bps = INFINITY;
+            validate_all(sensor);
+        }
         apply_scenario_extras(cfg);
         if (args.window.empty()) throw config::ConfigError("--window X,Y,W,H is required");
         win = parse_window(args.window, cfg.core.array.width, cfg.core.array.height);
@@ -319,7 +399,11 @@ int run_spice_command(const SpiceArgs& args)
         for (const auto& p : cfg.core.output.probes)
             if (p.x >= win.x && p.x < win.x + win.w && p.y >= win.y && p.y < win.y + win.h)
                 wcfg.core.output.probes.push_back({p.name, p.x - win.x, p.y - win.y});
-        validate_all(wcfg);
+        try {
+            validate_all(wcfg);
+        } catch (const config::ConfigError& e) {
+            throw config::ConfigError(fmt::format("the simulated {}x{} window: {}", win.w, win.h, e.what()));
+        }
         out = std::make_unique<OutputDir>(args.out_dir);
         return -1;
     });
@@ -463,6 +547,115 @@ int run_spice_command(const SpiceArgs& args)
         }
 
         const Diff dvpx = compare(s_vpx, m.vpx), dva = compare(s_va, m.va), dt = compare(s_tint, m.tint);
+
+        // Buffer transitions event by event (docs/models/spice.md, "Buffer crossing times").
+        nlohmann::json ev_json;
+        if (sw.delay_s > 0) {
+            ev_json = {{"compared", false},
+                       {"reason", "buffers.delay > 0: the model's probe buffer outputs show the comparator's state at "
+                                  "their breakpoints, not its delayed output, so their transition times are not the "
+                                  "delayed crossings; on-times (max_abs_dt_int_s) are compared"}};
+        } else {
+            std::vector<double> jumps_s, kinks_s;
+            // Rising edges: every Va jumps (to the mean, to Vrst); GL_EN falling edges: slews change.
+            for (const auto* line : {&m.gl, &m.rst})
+                for (const auto& e : line->edges)
+                    (e.second ? jumps_s : kinks_s).push_back(double(e.first) * 1e-12);
+            std::ofstream f(out->path("buffer_events.csv"));
+            f << "x,y,k,on_after,model_t_s,spice_t_s\n";
+            std::int64_t n_model = 0, n_spice = 0, mismatched = 0, paired = 0, ties_model = 0, ties_spice = 0;
+            constexpr double kTieV = 1e-4;
+            double max_dt = 0, sum_dt2 = 0;
+            nlohmann::json worst = nullptr;
+            const double grid_s = num.out_step_s;
+            for (int y = 0; y < win.h; ++y)
+                for (int x = 0; x < win.w; ++x) {
+                    const auto& me = m.events[std::size_t(y) * std::size_t(win.w) + std::size_t(x)];
+                    std::vector<bool> on_after;
+                    const double h2 = 0.5 * sw.hysteresis_v;
+                    const auto st = spice_transitions(time, raw.at(en_node(x, y)), raw.at(va_node(x, y)),
+                                                      m.vth(y, x) - h2, m.vth(y, x) + h2, jumps_s, kinks_s, num.edge_s,
+                                                      on_after);
+                    // Model transitions at t_stop belong to the end of integration, not to a crossing.
+                    std::vector<BufferEvent> mv;
+                    for (const auto& e : me)
+                        if (double(e.t_ps) * 1e-12 < m.t_stop_s - 0.5 * grid_s) mv.push_back(e);
+                    std::vector<double> sv;
+                    std::vector<bool> son;
+                    for (std::size_t k = 0; k < st.size(); ++k)
+                        if (st[k] < m.t_stop_s - 0.5 * grid_s) sv.push_back(st[k]), son.push_back(on_after[k]);
+                    // A near tie: Va passed a threshold by less than kTieV before a jump re-armed the
+                    // buffer (a fall, then a rise at a GL_EN/RST rising edge).  Either simulation may
+                    // show it or not within their agreement in Va; such pairs are counted, not paired.
+                    const double slew_a = m.i_a(y, x) / m.c_a(y, x);
+                    const auto at_jump = [&](double tt) {
+                        for (double te : jumps_s)
+                            if (std::fabs(tt - te) <= 2 * num.edge_s) return true;
+                        return false;
+                    };
+                    const auto drop_ties = [&](std::vector<double>& tv, std::vector<bool>& onv) {
+                        std::int64_t n = 0;
+                        for (std::size_t k = 0; k + 1 < tv.size();) {
+                            if (!onv[k] && onv[k + 1] && at_jump(tv[k + 1]) && slew_a * (tv[k + 1] - tv[k]) < kTieV) {
+                                tv.erase(tv.begin() + std::ptrdiff_t(k), tv.begin() + std::ptrdiff_t(k + 2));
+                                onv.erase(onv.begin() + std::ptrdiff_t(k), onv.begin() + std::ptrdiff_t(k + 2));
+                                ++n;
+                            } else {
+                                ++k;
+                            }
+                        }
+                        return n;
+                    };
+                    {
+                        std::vector<double> tv;
+                        std::vector<bool> onv;
+                        for (const auto& e : mv) tv.push_back(double(e.t_ps) * 1e-12), onv.push_back(e.on);
+                        ties_model += drop_ties(tv, onv);
+                        mv.clear();
+                        for (std::size_t k = 0; k < tv.size(); ++k)
+                            mv.push_back({std::uint64_t(std::llround(tv[k] * 1e12)), bool(onv[k])});
+                    }
+                    ties_spice += drop_ties(sv, son);
+                    n_model += std::int64_t(mv.size());
+                    n_spice += std::int64_t(sv.size());
+                    bool same = mv.size() == sv.size();
+                    for (std::size_t k = 0; same && k < mv.size(); ++k) same = mv[k].on == son[k];
+                    if (!same) ++mismatched;
+                    for (std::size_t k = 0; k < std::max(mv.size(), sv.size()); ++k) {
+                        const bool hm = k < mv.size(), hs = k < sv.size();
+                        const double tm = hm ? double(mv[k].t_ps) * 1e-12 : NAN, ts = hs ? sv[k] : NAN;
+                        f << fmt::format("{},{},{},{},{},{}\n", x, y, k, hm ? (mv[k].on ? 1 : 0) : (son[k] ? 1 : 0),
+                                         hm ? fmt::format("{:.15g}", tm) : "", hs ? fmt::format("{:.15g}", ts) : "");
+                        if (!same || !hm || !hs) continue;
+                        const double e = std::fabs(tm - ts);
+                        ++paired;
+                        sum_dt2 += e * e;
+                        if (e >= max_dt) {
+                            max_dt = e;
+                            worst = {{"x", x}, {"y", y}, {"k", k}, {"on_after", mv[k].on}, {"model_s", tm},
+                                     {"spice_s", ts}};
+                        }
+                    }
+                }
+            if (!f) throw std::runtime_error("cannot write buffer_events.csv");
+            ev_json = {{"compared", true},
+                       {"file", "buffer_events.csv"},
+                       {"model_transitions", n_model},
+                       {"spice_transitions", n_spice},
+                       {"pixels_with_different_transitions", mismatched},
+                       {"paired_transitions", paired},
+                       {"near_tie_pairs_model", ties_model},
+                       {"near_tie_pairs_spice", ties_spice},
+                       {"near_tie_v", kTieV},
+                       {"max_abs_dt_s", max_dt},
+                       {"rms_dt_s", paired ? std::sqrt(sum_dt2 / double(paired)) : 0.0},
+                       {"worst", worst},
+                       {"method",
+                        "model: each pixel's probe buffer output (exact crossing times, 1 ps); ngspice: the grid "
+                        "interval in which V(en) passes 1/2, dated where Va passes that direction's threshold inside "
+                        "it (linear, or two ramps meeting at a GL_EN falling edge), or at a GL_EN/RST rising edge "
+                        "inside it (Va jumps there)"}};
+        }
         double b_max = 0;
         cv::minMaxLoc(m.i_px, nullptr, &b_max);
         b_max /= wcfg.core.pixel.c_px_f;
@@ -478,6 +671,7 @@ int run_spice_command(const SpiceArgs& args)
         j["max_abs_dt_int_s"] = dt.max_abs;
         j["worst_vpx_pixel"] = {{"x", dvpx.x}, {"y", dvpx.y}, {"spice_v", s_vpx(dvpx.y, dvpx.x)},
                                 {"model_v", m.vpx(dvpx.y, dvpx.x)}};
+        j["buffer_events"] = ev_json;
         j["worst_t_int_pixel"] = {{"x", dt.x}, {"y", dt.y}, {"spice_s", s_tint(dt.y, dt.x)},
                                   {"model_s", m.tint(dt.y, dt.x)}};
         j["ngspice_wall_s"] = sp.wall_s;
@@ -494,17 +688,55 @@ int run_spice_command(const SpiceArgs& args)
                          {"vntol_v", num.vntol_v},
                          {"chgtol_c", num.chgtol_c},
                          {"max_step_s", num.max_step_s},
+                         {"breakpoints_per_pulse", num.pulse_breakpoints},
                          {"output_step_s", num.out_step_s},
                          {"control_edge_s", num.edge_s},
                          {"rail_clamp_v", num.clamp_v},
                          {"comparator_smoothing_v", num.comparator_v},
                          {"buffer_lag_s", std::max(sw.delay_s, num.min_lag_s)}};
         // First-order bounds of what the behavioural netlist adds (docs/models/spice.md).
-        j["error_budget_v"] = {
+        // Each term bounds what one choice of the netlist adds, for the brightest pixel (slew b_max of
+        // Vpx, a_max of Va); the model's own approximation (RC pulses) is listed apart.
+        double a_max = 0;
+        {
+            cv::Mat_<double> a = m.i_a / m.c_a;
+            cv::minMaxLoc(a, nullptr, &a_max);
+        }
+        const double lag = std::max(sw.delay_s, num.min_lag_s);
+        nlohmann::json budget = {
             {"rail_clamp", num.clamp_v},
             {"edge_ramps", b_max * 0.5 * num.edge_s},
-            {"buffer_lag_beyond_delay", b_max * (std::max(sw.delay_s, num.min_lag_s) - sw.delay_s)},
+            {"buffer_lag_beyond_delay", b_max * (lag - sw.delay_s)},
+            {"comparator_ramp", a_max > 0 ? b_max * std::sqrt(2.0 * num.comparator_v * num.min_lag_s / a_max) : 0.0},
             {"brightest_slew_v_per_s", b_max}};
+        nlohmann::json budget_notes = {
+            {"rail_clamp", "a clipped node sits at most rail_clamp_v above its rail (photocurrent falling linearly to 0 "
+                           "over it) and enters the next capacitance-weighted mean with that residual; only nodes "
+                           "that reach a rail"},
+            {"edge_ramps", "control edges are ramps of control_edge_s centred on the sequencer's edges: b * edge / 2"},
+            {"buffer_lag_beyond_delay", "the buffer's state lag (buffer_lag_s) beyond buffers.delay: b * lag"},
+            {"comparator_ramp", "the latch's set/reset rate rises over comparator_smoothing_v beyond a threshold: it "
+                                "switches about sqrt(2 s lag / a) after the crossing, b * that"},
+            {"ngspice_time_step", "not bounded a priori: gear order 2 at reltol with a breakpoint grid inside every "
+                                  "pulse; measured: < 2 uV of Va on the finite-R_on case (0.22 mV without the grid)"}};
+        if (!rc_model) {
+            budget["ideal_switch_spread"] = [&] {
+                double i_a_max = 0;
+                cv::minMaxLoc(m.i_a, nullptr, &i_a_max);
+                return i_a_max * r_on;
+            }();
+            budget_notes["ideal_switch_spread"] = "ideal switches stand in as R_on: while closed, the nodes spread by "
+                                                  "about I_a * R_on around the common voltage (the residual of the "
+                                                  "redistribution itself is switches.residual_after_pulse)";
+        } else {
+            budget["model_rc_pulse_buffer_line"] = b_max * pulse_s;
+            budget_notes["model_rc_pulse_buffer_line"] =
+                "model side, not the netlist: inside a finite-RC pulse the model's buffers follow the straight line "
+                "between the two ends of the transient; at most b * t_pw for a pixel whose buffer crosses inside a "
+                "pulse (0 when none does)";
+        }
+        j["error_budget_v"] = budget;
+        j["error_budget_notes"] = budget_notes;
         j["cells"] = include;
         j["notes"] = notes;
         j["ngspice_log"] = "ngspice.log";

@@ -35,6 +35,36 @@ std::string pwl_source(const ControlEdges& line, double edge_s, double t_stop_s)
     return s + ")";
 }
 
+std::string breakpoint_source(const ControlEdges& line, int per_pulse, double edge_s, double t_stop_s)
+{
+    // High intervals of the line, as pwl_source draws them.
+    std::vector<std::pair<double, double>> high;
+    bool level = line.initial;
+    double since = 0;
+    for (const auto& [t_ps, v] : line.edges) {
+        const double t = double(t_ps) * 1e-12;
+        if (v == level) continue;
+        if (t >= t_stop_s) break;
+        if (level) high.emplace_back(since, t);
+        since = std::max(t, 0.0);
+        level = v;
+    }
+    if (level) high.emplace_back(since, t_stop_s);
+    std::string s = "PWL(0 0";
+    double last = 0;
+    for (const auto& [t0, t1] : high) {
+        if (per_pulse < 2 || !(t1 > t0)) continue;
+        for (int k = 1; k < per_pulse; ++k) {
+            const double t = t0 + (t1 - t0) * k / per_pulse;
+            // Keep clear of the control line's own ramp corners and of the previous point.
+            if (t <= last + 0.5 * edge_s || t <= t0 + edge_s || t >= t1 - edge_s || t >= t_stop_s) continue;
+            s += fmt::format(" {} 0", num(t));
+            last = t;
+        }
+    }
+    return s + ")";
+}
+
 std::string cell_library(const SpiceNumerics& n)
 {
     // Subcircuit parameters the netlist sets per instance: ipx, ia (A), cpx,
@@ -57,13 +87,14 @@ Bipx vpx 0 I = {{ipx}} * V(en) * min(1, max(0, (V(vpx) - {{vlpx}}) / {clamp}))
 * reset device while RST is high
 Brsta va 0 I = V(rst) * (V(va) - {{vrst}}) * {grst}
 Brstp vpx 0 I = V(rst) * (V(vpx) - {{vrst}}) * {grst}
-* buffer: comparator at vth with hysteresis (falls at vth - hys/2, rises at vth + hys/2),
-* tanh-smoothed over {cmp} V; its state st (lag {lag} s) sets the hysteresis, and the output en
-* follows st with the rest of the delay tau as a first-order lag (unit DC gain: the on-time
-* is delayed by tau, its area kept)
-* (the threshold switches only as st passes 1/2, so the smoothing adds no early snap)
-Bcmp cmp 0 V = 0.5 * (1 + tanh((V(va) - ({{vth}} + 0.5 * {{hys}} - {{hys}} * 0.5 * (1 + tanh((V(st) - 0.5) / 0.02)))) / {cmp}))
-Rst cmp st 1e3
+* buffer: comparator at vth with hysteresis (falls at vth - hys/2, rises at vth + hys/2) as a
+* set/reset latch: its state st is charged towards 1 while V(va) is above vth + hys/2 and towards
+* 0 while it is below vth - hys/2, at a rate rising linearly over the first {cmp} V beyond each
+* threshold (time constant {lag} s at full rate); it holds its charge in between.  Nothing is fed
+* back from st into the threshold, so every time step has one solution however long it is, and
+* nothing leaks before a threshold is passed.  The output en follows st with the rest of the delay
+* tau as a first-order lag (unit DC gain: the on-time is delayed by tau, its area kept)
+Bst 0 st I = {gst} * (min(1, max(0, (V(va) - {{vth}} - 0.5 * {{hys}}) / {cmp})) * (1 - V(st)) - min(1, max(0, ({{vth}} - 0.5 * {{hys}} - V(va)) / {cmp})) * V(st))
 Cst st 0 {lagc}
 * buffered, so that the two lags do not load each other (their delays add exactly)
 Est stb 0 st 0 1
@@ -83,7 +114,7 @@ Bsw a b I = (V(a) - V(b)) * (V(gl) / {{r_on}} + {{g_off}})
 )",
                        fmt::arg("clamp", num(n.clamp_v)), fmt::arg("grst", num(n.g_reset_s)),
                        fmt::arg("cmp", num(n.comparator_v)), fmt::arg("lag", num(n.min_lag_s)),
-                       fmt::arg("lagc", num(n.min_lag_s / 1e3)));
+                       fmt::arg("lagc", num(n.min_lag_s / 1e3)), fmt::arg("gst", num(1e-3)));
 }
 
 std::string array_netlist(const SpiceWindow& w, const SpiceNumerics& n, const std::string& include_path,
@@ -96,6 +127,9 @@ std::string array_netlist(const SpiceWindow& w, const SpiceNumerics& n, const st
     o << "* control lines from the sequencer's timeline (PWL corners are breakpoints)\n";
     o << "Vrst rst 0 " << pwl_source(w.rst, n.edge_s, w.t_stop_s) << "\n";
     o << "Vgl gl 0 " << pwl_source(w.gl_en, n.edge_s, w.t_stop_s) << "\n";
+    o << fmt::format("* breakpoints only (0 V): {} steps inside every GL_EN pulse, so that ngspice resolves the\n"
+                     "* redistribution transients there\n", n.pulse_breakpoints);
+    o << "Vbrk brk 0 " << breakpoint_source(w.gl_en, n.pulse_breakpoints, n.edge_s, w.t_stop_s) << "\n";
     const double tau = std::max(w.delay_s, n.min_lag_s);  // state lag plus output lag
     o << "* pixels\n";
     for (int y = 0; y < w.height; ++y)

@@ -33,6 +33,7 @@ struct SpiceNumerics {
     double g_reset_s = 1e-3;       // reset device conductance while RST is high (S)
     double reltol = 1e-5, abstol_a = 1e-17, vntol_v = 1e-8, chgtol_c = 1e-21;
     double max_step_s = 0;         // 0: chosen by the caller
+    int pulse_breakpoints = 50;    // breakpoints per GL_EN pulse (pulse/N apart): see breakpoint_source
     double out_step_s = 0;         // output grid (interpolated raw file)
 };
 
@@ -62,6 +63,14 @@ std::string ton_node(int x, int y);
 // PWL text of a control line ("PWL(t v t v ...)"), each edge a ramp of
 // edge_s centred on its time, 0 V low and 1 V high.
 std::string pwl_source(const ControlEdges& line, double edge_s, double t_stop_s);
+
+// A 0 V PWL source whose corners are breakpoints on a grid of `per_pulse`
+// intervals inside every high interval of `line` (GL_EN).  ngspice cuts its
+// step at each breakpoint, so the redistribution transients inside a pulse
+// (time constants R_on*C_a/8 .. R_on*C_a/lambda_min) are integrated with
+// steps that resolve them, while the long stretches between pulses keep
+// the maximum step.  "PWL(0 0)" when the line never goes high.
+std::string breakpoint_source(const ControlEdges& line, int per_pulse, double edge_s, double t_stop_s);
 
 // The behavioural cells: .subckt sehdr_pixel and .subckt sehdr_switch.
 std::string cell_library(const SpiceNumerics& n);

@@ -79,6 +79,11 @@ public:
         std::int64_t breakpoints;
     };
     std::vector<ProbeView> probes() const;
+    // Buffer output of probe i (add_probe order), for observers of its transitions.
+    const sc_core::sc_signal<bool, sc_core::SC_UNCHECKED_WRITERS>& probe_buffer(std::size_t i) const
+    {
+        return *probes_.at(i).buf_sig;
+    }
     std::int64_t frames_integrated() const { return frames_done_; }
     // Mean of Va: exact at every GL_EN edge and while GL_EN is high (ideal
     // switches); held between pulses (computing it there would cost a pass).

@@ -56,12 +56,12 @@ std::string num(double v)
     return o.str();
 }
 
-// Short frames keep ngspice fast.  The full array must still pass the check that
-// the host link delivers a frame per frame period, so the (otherwise unused) link is fast.
+// Short frames keep ngspice fast.  The configured sensor's timeline must still read all its rows
+// within the frame period (t_row = 1 us); the host link is checked on the simulated window only,
+// so its default (1 ms latency, 35 MB/s) stays.
 std::string fast(double t_max, double t_adj, double pulse)
 {
     return "--quiet --set tuner.policy=fixed --set scene.mean_photocurrent=5e-11 --set sequencer.t_row=1e-6"
-           " --set host_link.latency=0 --set host_link.bandwidth=1e10"
            " --set sequencer.t_max=" + num(t_max) + " --set sequencer.frame_period=" + num(t_max + 1e-3) +
            " --set sequencer.t_adj=" + num(t_adj) + " --set switches.pulse_width=" + num(pulse);
 }
@@ -129,6 +129,15 @@ void check_agreement(const fs::path& out, int w, int h, double dv_max, double dt
     CHECK(j["max_abs_dvpx_v"].get<double>() < dv_max);
     CHECK(j["max_abs_dva_v"].get<double>() < dv_max);
     CHECK(j["max_abs_dt_int_s"].get<double>() < dt_max);
+    // Buffer transitions event by event: the same sequence in both, each within dt_max.
+    const auto& ev = j["buffer_events"];
+    if (ev["compared"].get<bool>()) {
+        CHECK(ev["pixels_with_different_transitions"].get<int>() == 0);
+        CHECK(ev["model_transitions"].get<int>() == ev["spice_transitions"].get<int>());
+        CHECK(ev["paired_transitions"].get<int>() == ev["model_transitions"].get<int>());
+        CHECK(ev["max_abs_dt_s"].get<double>() < dt_max);
+        CHECK(fs::exists(out / "buffer_events.csv"));
+    }
     CHECK(j["ngspice_wall_s"].get<double>() > 0);
     CHECK(j["model_wall_s"].get<double>() > 0);
     CHECK(read_final(out / "spice_final.csv").size() == std::size_t(w * h));
@@ -171,14 +180,16 @@ TEST_CASE("spice: ideal switches on an 8x8 HDR window agree within 0.1 mV")
     const auto j = read_json(out / "spice_compare.json");
     CHECK(j["switches"]["model"] == "ideal");
     CHECK(j["switches"]["residual_after_pulse"].get<double>() < 1e-12);
+    CHECK(j["buffer_events"]["model_transitions"].get<int>() >= 16);  // at least the window pixels' falls
 }
 
 TEST_CASE("spice: ideal switches on a 16x16 HDR window agree within 0.1 mV")
 {
     REQUIRE_NGSPICE();
     const fs::path out = fresh_dir("ideal16");
-    // 16 bright pixels in the corner: ngspice's cost grows with the number of distinct events.
-    const auto r = run_cli("spice --window 172,20,16,16 --out " + out.string() + " " + fast(3e-4, 1e-4, 10e-6));
+    // 4 bright pixels in the corner: ngspice's cost grows with the number of distinct events
+    // (66 s of ngspice CPU; 158 s with 16 bright pixels).
+    const auto r = run_cli("spice --window 170,18,16,16 --out " + out.string() + " " + fast(3e-4, 1e-4, 10e-6));
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     check_agreement(out, 16, 16, 1e-4, 2e-6);
@@ -199,9 +210,10 @@ TEST_CASE("spice: finite R_on, pulses too short for full redistribution: the exa
     CHECK(j["switches"]["model"] == "rc");
     CHECK(j["switches"]["r_on_ohm"].get<double>() == 1e6);
     CHECK(j["switches"]["residual_after_pulse"].get<double>() > 0.1);
-    // Measured: Vpx within 0.1 uV, Va within 0.22 mV (the Va gap is open: docs/models/spice.md).
-    check_agreement(out, 8, 8, 5e-4, 2e-6);
-    CHECK(j["max_abs_dvpx_v"].get<double>() < 1e-5);
+    // Measured: Vpx within 0.1 uV, Va within 1.5 uV (0.22 mV before ngspice had breakpoints inside
+    // the pulses: its step control let the redistribution transients go under-resolved).
+    check_agreement(out, 8, 8, 1e-5, 2e-6);
+    CHECK(j["numerics"]["breakpoints_per_pulse"].get<int>() == 50);
     // Not a trivial case: the window's Va differ at the end.
     const auto m = read_final(out / "model_final.csv");
     double lo = 9, hi = -9;
@@ -220,6 +232,40 @@ TEST_CASE("spice: buffer offset and delay")
     const std::string net = read_text(out / "array.cir");
     CHECK(net.find(" vth=1.02 hys=0 tau=9.9999999999999995e-07 ") != std::string::npos);
     check_agreement(out, 8, 8, 1e-4, 2e-6);
+    // With a delay the probes' buffer outputs are not the delayed crossings: not compared, and said so.
+    const auto ev = read_json(out / "spice_compare.json")["buffer_events"];
+    CHECK_FALSE(ev["compared"].get<bool>());
+    CHECK(ev["reason"].get<std::string>().find("buffers.delay") != std::string::npos);
+}
+
+TEST_CASE("spice: buffer hysteresis with re-arming at the pulses")
+{
+    REQUIRE_NGSPICE();
+    const fs::path out = fresh_dir("hysteresis");
+    // Thresholds 0.975 / 1.025 V.  The bright pixels (25-30 000 V/s) fall below 0.975 V within 21 us,
+    // clip at the Va rail, and the first pulse's mean (1.07 V) re-arms them; the common node then
+    // stays inside the band through the pulse, so every buffer must hold its state there.
+    const auto r = run_cli("spice --window 180,28,8,8 --out " + out.string() + " " + fast(2e-3, 5e-4, 10e-6) +
+                           " --set buffers.hysteresis=0.05");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(read_text(out / "array.cir").find(" vth=1 hys=0.050000000000000003 ") != std::string::npos);
+    // Measured: 52 uV / 12 uV / 35 ns (a latch that leaked or flipped inside the band gave 62 mV).
+    check_agreement(out, 8, 8, 1e-4, 2e-7);
+    // Every buffer falls once before the first pulse; the re-armed ones fall again.
+    CHECK(read_json(out / "spice_compare.json")["buffer_events"]["model_transitions"].get<int>() > 64 + 8);
+    // The re-arming is exercised: a bright pixel integrates for its first fall (0.525 V at its own
+    // slew) plus the whole pulse, and more.
+    std::ifstream f(out / "window_i_px.csv");
+    std::vector<double> ipx;
+    for (std::string cell; std::getline(f, cell, (ipx.size() % 8 == 7) ? '\n' : ',');) ipx.push_back(std::stod(cell));
+    REQUIRE(ipx.size() == 64);
+    int rearmed = 0;
+    for (const auto& p : read_final(out / "model_final.csv")) {
+        const double slew = ipx[std::size_t(p.y * 8 + p.x)] / 20e-15;
+        if (slew > 1e4) rearmed += p.t_int > 0.525 / slew + 10e-6;
+    }
+    CHECK(rearmed >= 8);
 }
 
 TEST_CASE("spice: T_adj = 0 holds GL_EN high through the frame (two frames)")
@@ -310,6 +356,8 @@ TEST_CASE("spice: bad input is exit 2 with one message and nothing written")
         {"--window 0,0,4,4 --set switches.charge_injection.enabled=true", "charge injection"},
         {"--window 0,0,4,4 --cells /nonexistent/cells.lib", "--cells /nonexistent/cells.lib"},
         {"--window 0,0,4,4 --set pixel.v_mdi=1", "pixel.v_mdi"},
+        // The host link is checked on what is simulated: the window's 32-byte frames at 100 B/s.
+        {"--window 0,0,4,4 --set host_link.bandwidth=100", "the simulated 4x4 window: host_link.bandwidth"},
     };
     for (const auto& c : cases) {
         const auto r = run_cli("spice --quiet --out " + out.string() + " " + c.args);

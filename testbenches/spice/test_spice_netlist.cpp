@@ -78,6 +78,29 @@ TEST_CASE("PWL control lines: ramps centred on the sequencer's edges, t = 0 edge
     CHECK(0.5 * (v[6] + v[8]) - 0.5 * (v[2] + v[4]) == Approx(10e-6).epsilon(1e-9));
 }
 
+TEST_CASE("Breakpoints: a grid of zero-volt PWL corners inside every GL_EN pulse, none outside")
+{
+    ControlEdges gl;
+    // ps: pulses at 1.0-1.2 us and 5.0-5.2 us, and one that the analysis end (6.1 us) cuts.
+    gl.edges = {{1000000, true}, {1200000, false}, {5000000, true}, {5200000, false}, {6000000, true}, {7000000, false}};
+    const auto v = pwl_numbers(breakpoint_source(gl, 4, 1e-9, 6.1e-6));
+    REQUIRE(v.size() % 2 == 0);
+    std::vector<double> t;
+    for (std::size_t i = 0; i < v.size(); i += 2) {
+        CHECK(v[i + 1] == 0.0);
+        t.push_back(v[i]);
+    }
+    REQUIRE(t.size() == 1 + 3 + 3 + 3);
+    CHECK(t[0] == 0.0);
+    CHECK(t[1] == Approx(1.05e-6).epsilon(1e-12));
+    CHECK(t[3] == Approx(1.15e-6).epsilon(1e-12));
+    CHECK(t[4] == Approx(5.05e-6).epsilon(1e-12));
+    CHECK(t[7] == Approx(6.025e-6).epsilon(1e-12));  // the cut pulse: its grid ends at t_stop
+    for (std::size_t i = 1; i < t.size(); ++i) CHECK(t[i] > t[i - 1]);
+    // GL_EN never high (local adaptation): no breakpoints.
+    CHECK(breakpoint_source(ControlEdges{}, 50, 1e-9, 1e-3) == "PWL(0 0)");
+}
+
 TEST_CASE("Netlist: one pixel per node, switches to the 4 neighbours, the model's values at full precision")
 {
     const int w = 4, h = 3;
@@ -133,8 +156,13 @@ TEST_CASE("Cell library: rails, reset, comparator with hysteresis and lag, on-ti
     CHECK(lib.find(".subckt sehdr_pixel va vpx en ton rst ") != std::string::npos);
     CHECK(lib.find(".subckt sehdr_switch a b gl ") != std::string::npos);
     CHECK(lib.find("/ 0.0001))") != std::string::npos);            // rail clamp width
-    CHECK(lib.find("{vth} + 0.5 * {hys} - {hys} * 0.5 * (1 + tanh((V(st) - 0.5) / 0.02))") != std::string::npos);  // hysteresis
-    CHECK(lib.find("/ 5.0000000000000002e-05)") != std::string::npos);  // comparator smoothing
+    // Hysteresis as a set/reset latch: set above vth + hys/2, reset below vth - hys/2, held between
+    // (no threshold fed back from the state, so every time step has a single solution).
+    CHECK(lib.find("min(1, max(0, (V(va) - {vth} - 0.5 * {hys}) / 5.0000000000000002e-05)) * (1 - V(st))") !=
+          std::string::npos);
+    CHECK(lib.find("min(1, max(0, ({vth} - 0.5 * {hys} - V(va)) / 5.0000000000000002e-05)) * V(st))") !=
+          std::string::npos);
+    CHECK(lib.find("V(st) - 0.5") == std::string::npos);
     CHECK(lib.find("Clag en 0 {max(tau - 1e-10, 1e-12) / 1e3}") != std::string::npos);
 }
 
