@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace fs = std::filesystem;
 using sehdr::testing::run_cli;
 
@@ -41,7 +43,8 @@ bool have_ngspice()
 
 fs::path fresh_dir(const std::string& name)
 {
-    const fs::path d = fs::temp_directory_path() / ("sehdr_spice_" + name);
+    // Per process: several checkouts may run these cases on one machine at once.
+    const fs::path d = fs::temp_directory_path() / ("sehdr_spice_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(d);
     return d;
 }
@@ -326,7 +329,7 @@ TEST_CASE("spice: the .include hook runs the same comparison on a replaced cell"
     const std::string from = "Cpx vpx 0 {cpx}";
     REQUIRE(lib.find(from) != std::string::npos);
     lib.replace(lib.find(from), from.size(), "Cpx vpx 0 {2 * cpx}");
-    const fs::path cells = fs::temp_directory_path() / "sehdr_spice_double_cpx.lib";
+    const fs::path cells = fs::temp_directory_path() / ("sehdr_spice_double_cpx_" + std::to_string(::getpid()) + ".lib");
     sehdr::testing::write_text(cells, lib);
     r = run_cli("spice --window 176,24,4,4 --cells " + cells.string() + " --out " + mod.string() + " " + opts);
     INFO(r.output);
