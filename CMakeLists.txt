@@ -27,6 +27,12 @@ if(SEHDR_SANITIZE)
   endif()
   add_link_options(-fsanitize=${SEHDR_SANITIZE})
 endif()
+# libFuzzer targets (testbenches/fuzz, docs/reliability.md): clang only; combine
+# with SEHDR_SANITIZE.
+option(SEHDR_FUZZ "build the libFuzzer targets (clang)" OFF)
+if(SEHDR_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "SEHDR_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc)
@@ -49,3 +55,8 @@ set(SEHDR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "shared/ beside 
 add_subdirectory(models)
 add_subdirectory(stimuli)
 add_subdirectory(testbenches)
+# Clang 14 has no target_clones on function templates: models/kernels/adc.cpp is
+# built with its default clone only (results do not depend on the clone).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set_property(SOURCE ${CMAKE_SOURCE_DIR}/models/kernels/adc.cpp DIRECTORY models APPEND PROPERTY COMPILE_OPTIONS "-Dtarget_clones(...)=")
+endif()

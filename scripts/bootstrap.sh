@@ -15,6 +15,7 @@ packages=(build-essential cmake pkg-config libsystemc-dev libopencv-dev libopenc
           python3-scipy python3-opencv ngspice parallel slurm-wlm munge chromium xvfb
           clang libclang-rt-14-dev)
 packages+=(python3-lxml python3-pil)  # EMVA 1288: the reference implementation run by testbenches/noise (its process module)
+packages+=(ccache)  # reliability: the sanitizer build (second build directory) within the CI time
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -34,4 +35,12 @@ if [ "$job" = run ]; then
   echo "bootstrap: outputs in out/ (start with out/index.md; waveforms: gtkwave -a waveforms/sehdr_default.gtkw out/sehdr.vcd)" >&2
 else
   ctest --test-dir build -j"$jobs" --output-on-failure
+  # Then the whole suite again under ASan + UBSan + LeakSanitizer (clang, -O1), with the
+  # bounded libFuzzer runs (docs/reliability.md, "Fuzzing and sanitizers").
+  export CCACHE_BASEDIR="$PWD"
+  cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DSEHDR_SANITIZE=address,undefined -DSEHDR_FUZZ=ON \
+    -DCMAKE_CXX_COMPILER_LAUNCHER=ccache >/dev/null
+  cmake --build build-asan -j"$jobs"
+  bash scripts/sanitizers/ctest_asan.sh build-asan
 fi

@@ -10,9 +10,14 @@ namespace sehdr::stimuli {
 struct ImageDims {
     long long width = 0, height = 0;
     std::string format;  // "PNG", "Radiance HDR", "TIFF", "OpenEXR"
+    // Samples per pixel the file declares (0 = not read) and what they are
+    // ("grey + alpha", "R, G, B, A"): a decoder may expand them (OpenCV reads a
+    // grey + alpha PNG as 4 channels), so messages quote the file's own count.
+    int channels = 0;
+    std::string channel_names;
 };
 
-// Width and height declared by a PNG, Radiance .hdr, TIFF or OpenEXR header;
+// Width, height and channels declared by a PNG, Radiance .hdr, TIFF or OpenEXR header;
 // nullopt for other formats or an unreadable header (the decoder reports those).
 std::optional<ImageDims> read_image_dims(const std::string& path);
 

@@ -11,6 +11,7 @@
 #include "stimuli/image_header.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <unistd.h>
 
 namespace sehdr::stimuli {
@@ -106,7 +107,8 @@ cv::Mat_<double> load_scene_file(const std::string& path, const std::string& key
     if (!std::ifstream(path, std::ios::binary).good()) fail(what, "file cannot be opened for reading");
     if (fs::file_size(path, ec) == 0) fail(what, "file is empty (0 bytes)");
     // Refuse a huge declared size before the decoder allocates it.
-    if (const auto dims = read_image_dims(path)) {
+    const auto dims = read_image_dims(path);
+    if (dims) {
         if (dims->width < 1 || dims->height < 1)
             fail(what, fmt::format("{} header declares a {}x{} image", dims->format, dims->width, dims->height));
         if (dims->width * dims->height > max_scene_pixels)
@@ -144,9 +146,27 @@ cv::Mat_<double> load_scene_file(const std::string& path, const std::string& key
         while (!decoder_says.empty() && decoder_says.back() == ' ') decoder_says.pop_back();
         if (decoder_says.size() > 200) decoder_says = decoder_says.substr(0, 200) + "...";
     }
+    if (img.empty() && decoder_says.find("CV_IO_MAX_IMAGE_PIXELS") != std::string::npos) {
+        // sehdr sets OpenCV's limit to the scene limit (models/app/main.cpp).
+        const char* lim = std::getenv("OPENCV_IO_MAX_IMAGE_PIXELS");
+        fail(what, fmt::format("the file's header declares more pixels than the limit of {} pixels for a scene",
+                               lim ? lim : "OpenCV's"));
+    }
     if (img.empty())
         fail(what, std::string("cannot decode image (unsupported format, or truncated/corrupt file)") +
                        (decoder_says.empty() ? "" : "; decoder: " + decoder_says));
+    // The decoder may have expanded the file's channels (grey + alpha PNG -> 4):
+    // name the count the file declares, not the decoded one.
+    if (dims && dims->channels > 0 && dims->channels != 1 && dims->channels != 3 && img.channels() != 1 &&
+        img.channels() != 3 &&
+        (img.depth() == CV_16U || img.depth() == CV_16F || img.depth() == CV_32F || img.depth() == CV_64F)) {
+        const bool alpha = dims->channel_names.find("alpha") != std::string::npos ||
+                           dims->channel_names.find(", A") != std::string::npos ||
+                           dims->channel_names.find("extra") != std::string::npos;
+        fail(what, fmt::format("{} file with {} channel{} ({}) unsupported (need 1 = mono or 3 = colour{})",
+                               dims->format, dims->channels, dims->channels == 1 ? "" : "s", dims->channel_names,
+                               alpha ? "; remove the alpha channel" : ""));
+    }
     return luminance_from_image(img, what);
 }
 

@@ -59,6 +59,28 @@ void check_resource_limits(const FullConfig& c)
                 "frame exceeds the limit of {}",
                 c.core.sequencer.t_max_s, f.frequency_hz, f.segments, events, max_flicker_events_per_frame));
     }
+    // The VCD's display samples run at t_max / N over the whole frame period: a
+    // short t_max with a long frame period writes megabytes per frame.
+    const auto& o = c.core.output;
+    if (!o.vcd.empty() && o.vcd_samples_per_frame > 0) {
+        const double samples = double(o.vcd_samples_per_frame) * c.core.sequencer.frame_period_s / c.core.sequencer.t_max_s;
+        if (samples > double(max_vcd_samples_per_frame))
+            throw config::ConfigError(fmt::format(
+                "output.vcd: output.vcd_samples_per_frame x sequencer.frame_period / sequencer.t_max = {} x {} s / {} s "
+                "= {:.4g} display samples per frame exceeds the limit of {} (the probes are sampled every t_max / "
+                "vcd_samples_per_frame for the whole frame period): lower output.vcd_samples_per_frame or "
+                "sequencer.frame_period, or set output.vcd_samples_per_frame = 0 (exact breakpoints only)",
+                o.vcd_samples_per_frame, c.core.sequencer.frame_period_s, c.core.sequencer.t_max_s, samples,
+                max_vcd_samples_per_frame));
+    }
+    // The finite-RC solver with mismatch works on the 2-D switch grid.
+    const bool rc_mismatch = c.core.switches.model == "rc" && c.core.effects.mismatch_enabled;
+    if (rc_mismatch && (a.width < 2 || a.height < 2))
+        throw config::ConfigError(fmt::format(
+            "switches.model = rc with mismatch.enabled = true needs array.width and array.height of at least 2 "
+            "(got {} x {}): the mismatched RC solver works on the 2-D switch grid; for a single row or column use "
+            "switches.model = ideal, or mismatch.enabled = false (the uniform RC solver handles it)",
+            a.width, a.height));
     // The host link must carry a frame per frame period, or frames queue without bound.
     const double frame_bytes = pixels * (c.core.adc.bits <= 8 ? 1.0 : 2.0);
     const double transfer_s = c.host.link_latency_s + frame_bytes / c.host.link_bandwidth_bps;

@@ -41,6 +41,9 @@ struct FullConfig {
 // Resource limits checked up front (derived from the model's costs; docs/cli.md).
 constexpr std::int64_t max_array_pixels = std::int64_t(1) << 25;      // 33.5 M: 8K UHD (7680x4320) fits
 constexpr std::int64_t max_flicker_events_per_frame = 10000;          // gain steps (kernel passes) per frame
+// Display-rate probe samples per frame period in a VCD (the sampler runs every
+// t_max / output.vcd_samples_per_frame over the whole frame period).
+constexpr std::int64_t max_vcd_samples_per_frame = 100000;
 
 void register_all(config::Registry& reg, FullConfig& cfg);
 // Cross-section checks; throws config::ConfigError naming the key.

@@ -8,6 +8,7 @@
 //   sehdr sweep --spec SPEC.yaml --out DIR [--engine local|parallel|slurm] [--jobs N] [--dry-run]
 //   sehdr sweep --gather DIR
 //   sehdr compare [--config F] [--set K=V]... --out DIR   HDR techniques side by side
+#include "app/cli_checks.hpp"
 #include "app/compare_command.hpp"
 #include "app/exit_codes.hpp"
 #include "app/interrupts.hpp"
@@ -17,12 +18,14 @@
 #include "config/param_registry.hpp"
 #include "noise/characterize.hpp"
 #include "rc/redistribution_testbench.hpp"
+#include "stimuli/image_header.hpp"
 
 #include <CLI/CLI.hpp>
 #include <systemc>
 
 #include <cstdlib>
 #include <iostream>
+#include <string>
 
 // stdout is for results (sehdr params), not for the SystemC banner, which the
 // library prints before sc_main: hence a static initialiser.
@@ -35,6 +38,9 @@ int sc_main(int argc, char* argv[])
     sehdr::app::install_interrupt_cleanup();
     // OpenCV 4.6 refuses OpenEXR unless asked; the outputs and scene files need it.
     setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 0);
+    // Formats whose header sehdr does not read itself (BMP, PFM, JPEG, ...) are
+    // held to the same scene limit by OpenCV's decoder, before it allocates.
+    setenv("OPENCV_IO_MAX_IMAGE_PIXELS", std::to_string(sehdr::stimuli::max_scene_pixels).c_str(), 1);
     sc_core::sc_set_time_resolution(1, sc_core::SC_PS);
     sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
     sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
@@ -49,7 +55,7 @@ int sc_main(int argc, char* argv[])
         ->take_all();
     cmd_run->add_option("--out", run.out_dir, "output directory")->capture_default_str();
     cmd_run->add_option("--frames", run.frames, "frames to simulate (overrides run.frames)")
-        ->check(CLI::PositiveNumber);
+        ->check(sehdr::app::whole_number_at_least(1));
     cmd_run->add_option("--vcd", run.vcd, "VCD file: any path; relative paths are inside --out");
     cmd_run->add_flag("--quiet", run.quiet, "no progress on stderr");
     cmd_run->add_flag("--check", run.check, "validate the configuration and load the scene, then stop");
@@ -77,11 +83,12 @@ int sc_main(int argc, char* argv[])
     cmd_sw->add_option("--engine", sw.engine, "local | parallel (GNU parallel) | slurm (sbatch --array)")
         ->capture_default_str();
     cmd_sw->add_option("--jobs", sw.engine_opts.jobs, "points at once (local: default all cores; slurm: array limit)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(sehdr::app::whole_number_at_least(0));
     cmd_sw->add_flag("--dry-run", sw.dry_run, "print the points (CSV) and start nothing");
     cmd_sw->add_option("--gather", sw.gather_dir, "collect DIR/sweep.csv and the plots after the points ran");
     cmd_sw->add_option("--run-point", sw.run_point_dir, "run one point DIR/points/<id> (what every engine runs)");
-    cmd_sw->add_option("--threads", sw.threads, "with --run-point: run.threads of the point")->check(CLI::NonNegativeNumber);
+    cmd_sw->add_option("--threads", sw.threads, "with --run-point: run.threads of the point")
+        ->check(sehdr::app::whole_number_at_least(0));
     cmd_sw->add_flag("--retry-failed", sw.retry_failed, "rerun the failed points too");
     cmd_sw->add_flag("--no-plots", sw.no_plots, "write sweep.csv only (no plots, no index page)");
     cmd_sw->add_flag("--quiet", sw.engine_opts.quiet, "no progress on stderr");
@@ -106,7 +113,7 @@ int sc_main(int argc, char* argv[])
         ->capture_default_str();
     cmd_cmp->add_option("--grid", cmp.grid, "fixed_best: T_adj grid points (0 and octaves up to T_max)")->capture_default_str();
     cmd_cmp->add_option("--loop-frames", cmp.loop_frames, "closed-loop policies: frames simulated")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(sehdr::app::whole_number_at_least(1))->capture_default_str();
     cmd_cmp->add_option("--motion-frame", cmp.motion_frame, "moving scenes: the multi-exposure burst captures frames F, F+1, ...")
         ->capture_default_str();
     cmd_cmp->add_option("--stack", cmp.stack_dir, "exposure stack folder (exposures.txt + images): its radiance is the scene, its real captures a baseline");
@@ -142,7 +149,10 @@ int sc_main(int argc, char* argv[])
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 2;
+        if (e.get_exit_code() == 0) return app.exit(e);  // --help: its text, exit 0
+        // One line naming the option (CLI11 would add a second "Run with --help" line).
+        std::cerr << "sehdr: error: " << e.what() << " (--help lists the options)\n";
+        return 2;
     }
     if (*cmd_run) return sehdr::app::run_simulation(run);
     if (*cmd_sw) return sehdr::app::run_sweep_command(sw);

@@ -28,6 +28,26 @@ std::string trim(const std::string& s)
 // Shortest round-trip text of a double, so the echo reproduces the run.
 std::string show_real(double v) { return fmt::format("{}", v); }
 
+// A range bound for people: exact, and in scientific notation where that is
+// shorter and the plain text is long (1e12, not 1000000000000).
+std::string show_bound(double v)
+{
+    const std::string plain = show_real(v);
+    for (int digits = 0; digits <= 17; ++digits) {
+        std::string sci = fmt::format("{:.{}e}", v, digits);
+        if (std::strtod(sci.c_str(), nullptr) != v) continue;
+        // "1.5e+09" -> "1.5e9", "1e-05" -> "1e-5"
+        const auto e = sci.find('e');
+        std::string mant = sci.substr(0, e), ex = sci.substr(e + 1);
+        const bool neg = ex[0] == '-';
+        ex = ex.substr(1);
+        ex.erase(0, std::min(ex.find_first_not_of('0'), ex.size() - 1));
+        sci = mant + "e" + (neg ? "-" : "") + ex;
+        return plain.size() > 7 && sci.size() < plain.size() ? sci : plain;
+    }
+    return plain;
+}
+
 double parse_real(const std::string& key, const std::string& text, const std::string& origin,
                   const std::string& unit)
 {
@@ -122,8 +142,8 @@ std::string Param::range_text() const
     if (kind_ != Kind::real && kind_ != Kind::integer) return {};
     const bool has_lo = std::isfinite(lo_), has_hi = std::isfinite(hi_);
     if (!has_lo && !has_hi) return {};
-    return fmt::format("{}{}, {}{}", lo_open_ ? "(" : "[", has_lo ? show_real(lo_) : "-inf",
-                       has_hi ? show_real(hi_) : "inf", hi_open_ ? ")" : "]");
+    return fmt::format("{}{}, {}{}", lo_open_ ? "(" : "[", has_lo ? show_bound(lo_) : "-inf",
+                       has_hi ? show_bound(hi_) : "inf", hi_open_ ? ")" : "]");
 }
 
 void Param::check_range(double v, const std::string& text, const std::string& origin) const
