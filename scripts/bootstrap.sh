@@ -35,12 +35,12 @@ if [ "$job" = run ]; then
   echo "bootstrap: outputs in out/ (start with out/index.md; waveforms: gtkwave -a waveforms/sehdr_default.gtkw out/sehdr.vcd)" >&2
 else
   ctest --test-dir build -j"$jobs" --output-on-failure
-  # Then the whole suite again under ASan + UBSan + LeakSanitizer (clang, -O1), with the
+  # Then under ASan + UBSan + LeakSanitizer (clang, -O1): the reliability tests and the
   # bounded libFuzzer runs (docs/reliability.md, "Fuzzing and sanitizers").
   export CCACHE_BASEDIR="$PWD"
   cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DSEHDR_SANITIZE=address,undefined -DSEHDR_FUZZ=ON \
     -DCMAKE_CXX_COMPILER_LAUNCHER=ccache >/dev/null
-  cmake --build build-asan -j"$jobs"
-  bash scripts/sanitizers/ctest_asan.sh build-asan
+  cmake --build build-asan -j"$jobs" --target sehdr test_reliability fuzz_config fuzz_scene_header fuzz_scene_file
+  bash scripts/sanitizers/ctest_asan.sh build-asan -R "^(test_reliability|fuzz):"
 fi

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-int sc_main(int, char**) { return 0; }  // libsystemc wants it; libFuzzer provides main
+extern "C" int sc_main(int, char**) { return 0; }  // libsystemc wants it; libFuzzer provides main
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
