@@ -10,12 +10,8 @@
 # Exit 0 when clean; 1 with one line per offending include otherwise.
 set -euo pipefail
 
-# Known exceptions, one "FILE|INCLUDED HEADER" per line, each with its reason.
-# noise_model.hpp returns sc::FrameEffects, a header-only plain-C++ struct
-# still kept in sc/ until it moves beside the array state.
-ALLOWED=(
-  "models/noise/noise_model.hpp|sc/frame_effects.hpp"
-)
+# Known exceptions, one "FILE|INCLUDED HEADER" per line, each with its reason (none today).
+ALLOWED=()
 
 check() {
   local root=$1 bad=0 dirs=()
@@ -32,7 +28,7 @@ check() {
     rel=${file#"$root"/}
     inc=$(sed -E 's/^[^:]*:[0-9]+:[[:space:]]*#[[:space:]]*include[[:space:]]*[<"]([^>"]*)[>"].*/\1/' <<<"$line")
     ok=0
-    for a in "${ALLOWED[@]}"; do
+    for a in ${ALLOWED[@]+"${ALLOWED[@]}"}; do
       [[ "$rel|$inc" == "$a" ]] && ok=1
     done
     ((ok)) && continue
@@ -49,7 +45,6 @@ self_test() {
   trap 'rm -rf "$tmp"' RETURN
   mkdir -p "$tmp/models/kernels" "$tmp/models/sc" "$tmp/models/app" "$tmp/models/noise" "$tmp/stimuli"
   echo '#include "kernels/adc.hpp"' >"$tmp/models/kernels/a.cpp"
-  echo '#include "sc/frame_effects.hpp"' >"$tmp/models/noise/noise_model.hpp"  # the listed exception
   echo '#include <systemc>' >"$tmp/models/sc/m.hpp"                             # sc/ may use SystemC
   echo '#include "noise/noise_model.hpp"' >"$tmp/models/app/r.cpp"             # app/ may use anything
   check "$tmp" >/dev/null || { echo "self-test: a clean tree was refused"; return 1; }
@@ -62,10 +57,6 @@ self_test() {
       rm "$tmp/$f"
     done
   done
-  # The exception is for that one file and header only.
-  mkdir -p "$tmp/models/rc"
-  echo '#include "sc/frame_effects.hpp"' >"$tmp/models/rc/x.hpp"
-  if check "$tmp" >/dev/null; then echo "self-test: the exception leaked to another file"; return 1; fi
   echo "self-test: every violation caught, the clean tree accepted"
 }
 

@@ -3,6 +3,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+
+#include <unistd.h>
 #include <string>
 
 namespace sehdr::testing {
@@ -25,7 +27,8 @@ inline std::filesystem::path shared_dir()
 // A fresh, empty scratch directory for one test.
 inline std::filesystem::path scratch_dir(const std::string& name)
 {
-    auto p = std::filesystem::temp_directory_path() / ("sehdr-test-" + name);
+    // Per process: several checkouts may run the suite on one machine at once.
+    auto p = std::filesystem::temp_directory_path() / ("sehdr-test-" + name + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(p);
     std::filesystem::create_directories(p);
     return p;

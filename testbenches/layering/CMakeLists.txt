@@ -2,7 +2,7 @@
 # libraries (plain C++) must not link the SystemC modules, the applications,
 # or SystemC itself: checked here at configure time over the whole link
 # closure, and their sources' includes by scripts/check_layering.sh (ctest).
-set(sehdr_physics_targets sehdr_kernels sehdr_config sehdr_rc sehdr_tuner sehdr_noise sehdr_quality
+set(sehdr_physics_targets sehdr_kernels sehdr_config sehdr_pixel sehdr_switches sehdr_rc sehdr_tuner sehdr_noise sehdr_quality
     sehdr_energy sehdr_stimuli)
 set(sehdr_forbidden_links sehdr_sc sehdr_app sehdr_fpga_regs PkgConfig::SYSTEMC PkgConfig::TLM)
 
