@@ -3,9 +3,11 @@
 #include "energy/energy_params.hpp"
 #include "app/sehdr_system.hpp"
 #include "stimuli/stimulus.hpp"
+#include "switches/switch_kind.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -74,14 +76,17 @@ void check_resource_limits(const FullConfig& c)
                 o.vcd_samples_per_frame, c.core.sequencer.frame_period_s, c.core.sequencer.t_max_s, samples,
                 max_vcd_samples_per_frame));
     }
-    // The finite-RC solver with mismatch works on the 2-D switch grid.
-    const bool rc_mismatch = c.core.switches.model == "rc" && c.core.effects.mismatch_enabled;
-    if (rc_mismatch && (a.width < 2 || a.height < 2))
+    // The finite-RC solver with mismatch works on the 2-D switch grid of the Va nodes.
+    const bool rc_mismatch = c.core.switches.model == switches::Kind::rc && c.core.effects.mismatch_enabled;
+    const int k = std::max(c.core.pixel.va_share, 1);
+    const int node_w = (a.width + k - 1) / k, node_h = (a.height + k - 1) / k;
+    if (rc_mismatch && (node_w < 2 || node_h < 2))
         throw config::ConfigError(fmt::format(
-            "switches.model = rc with mismatch.enabled = true needs array.width and array.height of at least 2 "
-            "(got {} x {}): the mismatched RC solver works on the 2-D switch grid; for a single row or column use "
-            "switches.model = ideal, or mismatch.enabled = false (the uniform RC solver handles it)",
-            a.width, a.height));
+            "switches.model = rc with mismatch.enabled = true needs a Va node grid of at least 2 x 2 "
+            "(array.width x array.height = {} x {} with pixel.va_share = {} gives {} x {}): the mismatched RC solver "
+            "works on the 2-D switch grid; for a single row or column use switches.model = ideal, or "
+            "mismatch.enabled = false (the uniform RC solver handles it)",
+            a.width, a.height, k, node_w, node_h));
     // The host link must carry a frame per frame period, or frames queue without bound.
     const double frame_bytes = pixels * (c.core.adc.bits <= 8 ? 1.0 : 2.0);
     const double transfer_s = c.host.link_latency_s + frame_bytes / c.host.link_bandwidth_bps;
