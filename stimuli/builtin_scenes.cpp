@@ -33,8 +33,7 @@ cv::Mat_<double> step_wedge_scene(int width, int height, int steps, double span_
     cv::Mat_<double> out(height, width);
     for (int x = 0; x < width; ++x) {
         const int k = std::min(steps - 1, static_cast<int>(static_cast<long long>(x) * steps / width));
-        const double level = kSyntheticPeak_cd_m2 *
-                             std::pow(10.0, span_db / 20.0 * (double(k) / (steps - 1) - 1.0));
+        const double level = kSyntheticPeak_cd_m2 * std::pow(10.0, span_db / 20.0 * (double(k) / (steps - 1) - 1.0));
         for (int y = 0; y < height; ++y) out(y, x) = level;
     }
     return out;
@@ -53,8 +52,7 @@ cv::Mat_<double> gradient_scene(int width, int height, double span_db)
     return out;
 }
 
-cv::Mat_<double> lognormal_scene(int width, int height, std::uint64_t seed, double log_sigma,
-                                 double correlation_px)
+cv::Mat_<double> lognormal_scene(int width, int height, std::uint64_t seed, double log_sigma, double correlation_px)
 {
     // ln(value) is a correlated Gaussian field, standardised over the plane, so
     // the std dev of ln(value) is exactly log_sigma and the median is peak/10^3
@@ -66,14 +64,13 @@ cv::Mat_<double> lognormal_scene(int width, int height, std::uint64_t seed, doub
     return g;
 }
 
-cv::Mat_<double> bimodal_scene(int width, int height, std::uint64_t seed, double ratio_db,
-                               double bright_fraction, double texture_sigma, double correlation_px)
+cv::Mat_<double> bimodal_scene(int width, int height, std::uint64_t seed, double ratio_db, double bright_fraction,
+                               double texture_sigma, double correlation_px)
 {
     // Blobs: a smooth field thresholded at its (1 − bright_fraction) quantile,
     // so the bright area is the requested fraction to within one pixel (ties
     // have probability zero).  Each mode carries log-normal texture.
-    const cv::Mat_<double> shape =
-        noise::gaussian_field(width, height, seed, 201, std::max(4.0, 8.0 * correlation_px));
+    const cv::Mat_<double> shape = noise::gaussian_field(width, height, seed, 201, std::max(4.0, 8.0 * correlation_px));
     const cv::Mat_<double> texture = noise::gaussian_field(width, height, seed, 202, correlation_px);
     std::vector<double> sorted(shape.begin(), shape.end());
     const std::size_t n = sorted.size();
@@ -103,7 +100,8 @@ cv::Mat_<double> make_builtin(const std::string& name, int width, int height, st
                               const BuiltinParams& p)
 {
     if (width < 1 || height < 1)
-        throw config::ConfigError(fmt::format("scene.file = builtin:{}: array size {}x{} is empty", name, width, height));
+        throw config::ConfigError(
+            fmt::format("scene.file = builtin:{}: array size {}x{} is empty", name, width, height));
     const auto finite_pos = [](double v) { return std::isfinite(v) && v > 0.0; };
     if (name == "room") return room_scene(width, height, seed);
     if (name == "step_wedge") {
@@ -127,16 +125,14 @@ cv::Mat_<double> make_builtin(const std::string& name, int width, int height, st
         if (!finite_pos(p.span_db)) bad("scene.builtin.span_db", fmt::format("{}", p.span_db), "must be > 0");
         if (!(p.bright_fraction > 0.0 && p.bright_fraction < 1.0))
             bad("scene.builtin.bright_fraction", fmt::format("{}", p.bright_fraction), "must be in (0, 1)");
-        if (!(p.texture_sigma >= 0.0))
-            bad("scene.builtin.texture", fmt::format("{}", p.texture_sigma), "must be >= 0");
+        if (!(p.texture_sigma >= 0.0)) bad("scene.builtin.texture", fmt::format("{}", p.texture_sigma), "must be >= 0");
         if (!(p.correlation_px >= 0.0))
             bad("scene.builtin.correlation", fmt::format("{}", p.correlation_px), "must be >= 0");
         return bimodal_scene(width, height, seed, p.span_db, p.bright_fraction, p.texture_sigma, p.correlation_px);
     }
     std::string list;
     for (const auto& n : builtin_names()) list += (list.empty() ? "" : ", ") + n;
-    throw config::ConfigError(
-        fmt::format("scene.file = builtin:{}: unknown builtin scene (known: {})", name, list));
+    throw config::ConfigError(fmt::format("scene.file = builtin:{}: unknown builtin scene (known: {})", name, list));
 }
 
 namespace {

@@ -45,10 +45,9 @@ cv::Mat_<double> make_builtin_memoized(const std::string& name, int width, int h
 cv::Mat_<double> room_scene(int width, int height, std::uint64_t seed);
 cv::Mat_<double> step_wedge_scene(int width, int height, int steps, double span_db);
 cv::Mat_<double> gradient_scene(int width, int height, double span_db);
-cv::Mat_<double> lognormal_scene(int width, int height, std::uint64_t seed, double log_sigma,
-                                 double correlation_px);
-cv::Mat_<double> bimodal_scene(int width, int height, std::uint64_t seed, double ratio_db,
-                               double bright_fraction, double texture_sigma, double correlation_px);
+cv::Mat_<double> lognormal_scene(int width, int height, std::uint64_t seed, double log_sigma, double correlation_px);
+cv::Mat_<double> bimodal_scene(int width, int height, std::uint64_t seed, double ratio_db, double bright_fraction,
+                               double texture_sigma, double correlation_px);
 
 // Room layout in normalised coordinates (u = x/width, v = y/height), for
 // tests and docs: the window opening (outside view plus its frame) and two

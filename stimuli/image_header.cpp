@@ -59,9 +59,12 @@ std::optional<ImageDims> radiance(std::ifstream& in)
 std::optional<ImageDims> tiff(std::ifstream& in, const std::vector<unsigned char>& h)
 {
     const bool le = h[0] == 'I';
-    const auto u16 = [le](const unsigned char* p) { return le ? std::uint32_t(p[0] | (p[1] << 8)) : std::uint32_t((p[0] << 8) | p[1]); };
+    const auto u16 = [le](const unsigned char* p) {
+        return le ? std::uint32_t(p[0] | (p[1] << 8)) : std::uint32_t((p[0] << 8) | p[1]);
+    };
     const auto u32 = [le](const unsigned char* p) {
-        return le ? std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) | (std::uint32_t(p[3]) << 24)
+        return le ? std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) |
+                        (std::uint32_t(p[3]) << 24)
                   : be32(p);
     };
     if (u16(h.data() + 2) != 42) return std::nullopt;  // BigTIFF (43): left to the decoder
@@ -78,15 +81,17 @@ std::optional<ImageDims> tiff(std::ifstream& in, const std::vector<unsigned char
         const std::uint32_t v = type == 3 ? u16(e + 8) : u32(e + 8);  // SHORT or LONG
         if (tag == 256) w = v;
         if (tag == 257) ht = v;
-        if (tag == 277) samples = v;                // SamplesPerPixel
-        if (tag == 338) extra = u32(e + 4);         // ExtraSamples: its count (alpha or unspecified)
+        if (tag == 277) samples = v;         // SamplesPerPixel
+        if (tag == 338) extra = u32(e + 4);  // ExtraSamples: its count (alpha or unspecified)
     }
     if (w < 0 || ht < 0) return std::nullopt;
     ImageDims d = make_dims(w, ht, "TIFF");
     if (samples >= 1 && samples <= 65535) {
         d.channels = int(samples);
         const long long colour = samples - std::min(extra, samples);
-        d.channel_names = (colour == 1 ? "grey" : colour == 3 ? "RGB" : std::to_string(colour) + " colour") +
+        d.channel_names = (colour == 1   ? "grey"
+                           : colour == 3 ? "RGB"
+                                         : std::to_string(colour) + " colour") +
                           (extra > 0 ? " + " + std::to_string(std::min(extra, samples)) + " extra" : std::string());
     }
     return d;
@@ -122,7 +127,8 @@ std::optional<ImageDims> exr(std::ifstream& in)
             while (at < body.size() && body[at] != '\0') {
                 const std::size_t end = body.find('\0', at);
                 if (end == std::string::npos || end + 17 > body.size()) break;
-                if (channels < 8) names += (channels ? ", " : "") + body.substr(at, std::min<std::size_t>(end - at, 32));
+                if (channels < 8)
+                    names += (channels ? ", " : "") + body.substr(at, std::min<std::size_t>(end - at, 32));
                 if (channels == 8) names += ", ...";
                 ++channels;
                 at = end + 17;

@@ -8,8 +8,8 @@
 #include "config/param_registry.hpp"
 #include "stimuli/builtin_scenes.hpp"
 #include "stimuli/fit.hpp"
-#include "stimuli/image_header.hpp"
 #include "stimuli/flicker.hpp"
+#include "stimuli/image_header.hpp"
 #include "stimuli/radiometry.hpp"
 #include "stimuli/scene_file.hpp"
 #include "stimuli/sequence_eval.hpp"
@@ -111,7 +111,8 @@ std::unique_ptr<StimulusSource> make_stimulus(const SceneConfig& c, int width, i
         for (std::size_t i = 0; i < seq.files.paths.size(); ++i) {
             const std::string key = fmt::format("sequence.files[{}] ({})", i, seq.files.origin);
             const std::string& path = seq.files.paths[i];
-            cv::Mat_<double> p = place(load_scene_file(path, key), c, width, height, fmt::format("{} = '{}'", key, path));
+            cv::Mat_<double> p =
+                place(load_scene_file(path, key), c, width, height, fmt::format("{} = '{}'", key, path));
             if (!planes.empty() && p.size() != planes.front().size())
                 fail(fmt::format("{} = '{}' is {}x{} but frame 0 ('{}') is {}x{}: pan needs equal sizes", key, path,
                                  p.cols, p.rows, seq.files.paths[0], planes[0].cols, planes[0].rows));
@@ -135,15 +136,16 @@ std::unique_ptr<StimulusSource> make_stimulus(const SceneConfig& c, int width, i
             w += static_cast<int>(std::ceil(std::max(seq.pan.x0, seq.pan.x1)));
             h += static_cast<int>(std::ceil(std::max(seq.pan.y0, seq.pan.y1)));
             if (double(w) * double(h) > double(max_scene_pixels))
-                fail(fmt::format("sequence.pan ({}): a builtin scene holding the whole path would be {}x{} pixels, above "
-                                 "the limit of {} pixels",
-                                 seq.pan.origin, w, h, max_scene_pixels));
+                fail(fmt::format(
+                    "sequence.pan ({}): a builtin scene holding the whole path would be {}x{} pixels, above "
+                    "the limit of {} pixels",
+                    seq.pan.origin, w, h, max_scene_pixels));
         }
         planes.push_back(make_builtin_memoized(builtin, w, h, c.seed, c.builtin));
         names.push_back(c.file);
     } else {
-        planes.push_back(place(load_scene_file(c.file, "scene.file"), c, width, height,
-                               fmt::format("scene.file = '{}'", c.file)));
+        planes.push_back(
+            place(load_scene_file(c.file, "scene.file"), c, width, height, fmt::format("scene.file = '{}'", c.file)));
         names.push_back(c.file);
     }
 
@@ -175,8 +177,8 @@ std::unique_ptr<StimulusSource> make_stimulus(const SceneConfig& c, int width, i
         seq.pan.enabled ? window_area(planes[0], pan_offset(seq.pan, 0).x, pan_offset(seq.pan, 0).y, width, height)
                         : planes[0];
     std::string desc = seq.files.paths.empty() ? c.file : fmt::format("{} files from '{}'", names.size(), names[0]);
-    desc += fmt::format(" {}x{} units={} fit={} seed={} frame0: mean {:.4g} A, span {:.1f} dB", width, height,
-                        c.units, c.fit, c.seed, plane_mean(view0), span_db(view0));
+    desc += fmt::format(" {}x{} units={} fit={} seed={} frame0: mean {:.4g} A, span {:.1f} dB", width, height, c.units,
+                        c.fit, c.seed, plane_mean(view0), span_db(view0));
     desc += describe_sequence(seq);
     return make_sequence_source(std::move(planes), seq, width, height, std::move(desc));
 }

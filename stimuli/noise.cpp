@@ -111,8 +111,7 @@ void gaussian_blur(cv::Mat_<double>& plane, double sigma_px)
     }
 }
 
-cv::Mat_<double> gaussian_field(int width, int height, std::uint64_t seed, std::uint64_t layer,
-                                double corr_px)
+cv::Mat_<double> gaussian_field(int width, int height, std::uint64_t seed, std::uint64_t layer, double corr_px)
 {
     cv::Mat_<double> g(height, width);
     for (int y = 0; y < height; ++y)

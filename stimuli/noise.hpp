@@ -21,8 +21,7 @@ using rng::mix64;
 using rng::to_unit;  // 53 random bits to [0, 1): exact, no rounding, platform independent
 
 // 64 random bits of item (a, b) of a layer.
-constexpr std::uint64_t hash(std::uint64_t seed, std::uint64_t layer, std::uint64_t a = 0,
-                             std::uint64_t b = 0)
+constexpr std::uint64_t hash(std::uint64_t seed, std::uint64_t layer, std::uint64_t a = 0, std::uint64_t b = 0)
 {
     return rng::CounterRng::keyed(seed, layer).bits(a, b);
 }
@@ -54,7 +53,6 @@ void gaussian_blur(cv::Mat_<double>& plane, double sigma_px);
 
 // White Gaussian noise smoothed to correlation length `corr_px` (Gaussian
 // sigma, 0 = white), then standardised to exactly mean 0 and std 1 over the plane.
-cv::Mat_<double> gaussian_field(int width, int height, std::uint64_t seed, std::uint64_t layer,
-                                double corr_px);
+cv::Mat_<double> gaussian_field(int width, int height, std::uint64_t seed, std::uint64_t layer, double corr_px);
 
 }  // namespace sehdr::stimuli::noise

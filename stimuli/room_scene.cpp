@@ -25,9 +25,27 @@ namespace {
 
 // One noise layer per material so textures are independent.
 enum Layer : std::uint64_t {
-    L_PLASTER = 1, L_PLANK, L_GRAIN, L_CLOUD, L_BRICK, L_BRICK_FINE, L_FACADE_WIN, L_TREE_SHAPE,
-    L_LEAVES, L_BARK, L_PAVEMENT, L_FRAME, L_CURTAIN, L_SHELF_WOOD, L_SHELF_BACK, L_BOOKS,
-    L_BOOK_TEX, L_FABRIC, L_PAINTING, L_SHADE, L_UNDER
+    L_PLASTER = 1,
+    L_PLANK,
+    L_GRAIN,
+    L_CLOUD,
+    L_BRICK,
+    L_BRICK_FINE,
+    L_FACADE_WIN,
+    L_TREE_SHAPE,
+    L_LEAVES,
+    L_BARK,
+    L_PAVEMENT,
+    L_FRAME,
+    L_CURTAIN,
+    L_SHELF_WOOD,
+    L_SHELF_BACK,
+    L_BOOKS,
+    L_BOOK_TEX,
+    L_FABRIC,
+    L_PAINTING,
+    L_SHADE,
+    L_UNDER
 };
 
 inline double frac(double x) { return x - std::floor(x); }
@@ -37,10 +55,7 @@ inline double smoothstep(double a, double b, double x)
     const double t = clamp01((x - a) / (b - a));
     return t * t * (3.0 - 2.0 * t);
 }
-inline bool inside(const NormRect& r, double u, double v)
-{
-    return u >= r.u0 && u < r.u1 && v >= r.v0 && v < r.v1;
-}
+inline bool inside(const NormRect& r, double u, double v) { return u >= r.u0 && u < r.u1 && v >= r.v0 && v < r.v1; }
 
 struct Book {
     double u0, u1, top;  // spine extent in u, top edge in v
@@ -96,14 +111,12 @@ private:
     // fbm at `freq` cycles per image height, isotropic in the image plane.
     double tex(std::uint64_t layer, double u, double v, double freq, int max_oct = 6) const
     {
-        return noise::fbm(seed_, layer, u * aspect_ * freq, v * freq,
-                          noise::octaves_for(freq / H_, max_oct));
+        return noise::fbm(seed_, layer, u * aspect_ * freq, v * freq, noise::octaves_for(freq / H_, max_oct));
     }
     // Anisotropic variant: separate frequencies along u and v.
     double tex2(std::uint64_t layer, double u, double v, double fu, double fv, int max_oct = 5) const
     {
-        return noise::fbm(seed_, layer, u * aspect_ * fu, v * fv,
-                          noise::octaves_for(std::max(fu, fv) / H_, max_oct));
+        return noise::fbm(seed_, layer, u * aspect_ * fu, v * fv, noise::octaves_for(std::max(fu, fv) / H_, max_oct));
     }
     double d2(double u, double v, double uc, double vc) const
     {
@@ -114,7 +127,7 @@ private:
     double background(double u, double v) const
     {
         if (v < kFloorV) {
-            if (v < 0.05) return 0.8 * std::exp(0.1 * tex(L_PLASTER, u, v, 20));  // ceiling band
+            if (v < 0.05) return 0.8 * std::exp(0.1 * tex(L_PLASTER, u, v, 20));           // ceiling band
             if (v > kFloorV - 0.015) return 1.5 * std::exp(0.1 * tex(L_FRAME, u, v, 30));  // skirting
             double light = 0.5 + 0.5 * v / kFloorV;
             light += 2.5 * std::exp(-d2(u, v, 0.71, 0.6) / 0.05);     // daylight spill around the window
@@ -206,8 +219,8 @@ private:
         const double bu = wu / bw + 0.5 * std::fmod(row, 2.0);
         const double col = std::floor(bu);
         const bool mortar = frac(wv / bh) < 0.15 || frac(bu) < 0.08;
-        const double tone = 0.8 + 0.4 * noise::uniform(seed_, L_BRICK, static_cast<std::int64_t>(col),
-                                                       static_cast<std::int64_t>(row));
+        const double tone =
+            0.8 + 0.4 * noise::uniform(seed_, L_BRICK, static_cast<std::int64_t>(col), static_cast<std::int64_t>(row));
         return 3500.0 * (mortar ? 0.75 : tone) * std::exp(0.1 * tex(L_BRICK_FINE, wu, wv, 80));
     }
 
@@ -250,9 +263,9 @@ private:
         }
         if (arm && v >= 0.62) return 0.9 * lit * fabric;
         if (v < 0.62) return arm ? under : 0.7 * lit * (1.0 + 0.4 * (0.62 - v) / 0.06) * fabric;
-        if (v < 0.69) return 0.7 * lit * fabric;                                           // backrest
+        if (v < 0.69) return 0.7 * lit * fabric;                                              // backrest
         if (v < 0.76) return (std::fabs(u - 0.42) < 0.003 ? 0.3 : 1.0) * 1.1 * lit * fabric;  // seat cushions
-        return 0.5 * lit * fabric;                                                         // front panel
+        return 0.5 * lit * fabric;                                                            // front panel
     }
 
     double lamp(double u, double v, double L) const
@@ -263,8 +276,8 @@ private:
             if (du < half) return 900.0 * (0.6 + 0.8 * (v - 0.21) / 0.12) * std::exp(0.1 * tex(L_SHADE, u, v, 80));
         }
         if (v >= 0.33 && v < 0.34 && du < 0.03) return 2.5e4;  // bulb seen under the shade rim
-        if (v >= 0.34 && v < 0.84 && du < 0.003) return 0.5;  // pole
-        if (v >= 0.84 && v < 0.855 && du < 0.03) return 0.4;  // base
+        if (v >= 0.34 && v < 0.84 && du < 0.003) return 0.5;   // pole
+        if (v >= 0.84 && v < 0.855 && du < 0.03) return 0.4;   // base
         return L;
     }
 

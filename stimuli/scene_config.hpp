@@ -21,11 +21,11 @@ struct BuiltinParams {
 
 // Radiometric chain from scene units to large-photodiode photocurrent.
 struct Radiometry {
-    double pitch_m = 19.6e-6;             // pixel.pitch
-    double fill_factor = 0.25;            // pixel.fill_factor (large photodiode)
-    double quantum_efficiency = 0.5;      // pixel.quantum_efficiency at 555 nm
-    double f_number = 2.0;                // optics.f_number
-    double transmission = 0.9;            // optics.transmission
+    double pitch_m = 19.6e-6;         // pixel.pitch
+    double fill_factor = 0.25;        // pixel.fill_factor (large photodiode)
+    double quantum_efficiency = 0.5;  // pixel.quantum_efficiency at 555 nm
+    double f_number = 2.0;            // optics.f_number
+    double transmission = 0.9;        // optics.transmission
     // optics.photon_flux_per_lux (1/(s·m²·lx)): photons per second per m² per
     // lux for monochromatic 555 nm light, λ / (683 lm/W · h · c) = 4.0906e15.
     double photon_flux_per_lux = 555e-9 / (683.0 * 6.62607015e-34 * 299792458.0);
@@ -37,7 +37,7 @@ struct SceneConfig {
     std::string fit = "resize";         // exact | resize | crop
     int crop_x = 0, crop_y = 0;         // crop window top-left (scene pixels)
     double mean_photocurrent_a = 1.5e-12;
-    double scale = 1.0;                 // file value × scale = quantity in scene.units
+    double scale = 1.0;  // file value × scale = quantity in scene.units
     std::uint64_t seed = 1;
     BuiltinParams builtin;
     Radiometry radiometry;

@@ -42,8 +42,7 @@ const char* depth_name(int depth)
 
 cv::Mat_<double> luminance_from_image(const cv::Mat& img, const std::string& what)
 {
-    if (img.empty() || img.rows < 1 || img.cols < 1)
-        fail(what, fmt::format("empty image ({}x{})", img.cols, img.rows));
+    if (img.empty() || img.rows < 1 || img.cols < 1) fail(what, fmt::format("empty image ({}x{})", img.cols, img.rows));
     const int depth = img.depth(), ch = img.channels();
     if (depth == CV_8U || depth == CV_8S)
         fail(what, fmt::format("{} image: 8-bit files are display-encoded (gamma), not linear light; "
@@ -69,9 +68,12 @@ cv::Mat_<double> luminance_from_image(const cv::Mat& img, const std::string& wha
             for (int c = 0; c < ch; ++c) {
                 const double v = row[x * ch + c];
                 const bool nonfinite = !std::isfinite(v);
-                if (nonfinite) ++n_nonfinite;
-                else if (v < 0.0) ++n_negative;
-                else continue;
+                if (nonfinite)
+                    ++n_nonfinite;
+                else if (v < 0.0)
+                    ++n_negative;
+                else
+                    continue;
                 if (fx < 0) fx = x, fy = y, fc = c, fv = v;
             }
     }

@@ -39,8 +39,8 @@ double illumination_gain(const Illumination& il, int frame)
     if (k.empty()) return 1.0;
     if (frame <= k.front().frame) return k.front().gain;
     if (frame >= k.back().frame) return k.back().gain;
-    const auto it = std::upper_bound(k.begin(), k.end(), frame,
-                                     [](int f, const IlluminationKey& key) { return f < key.frame; });
+    const auto it =
+        std::upper_bound(k.begin(), k.end(), frame, [](int f, const IlluminationKey& key) { return f < key.frame; });
     const IlluminationKey& b = *it;
     const IlluminationKey& a = *(it - 1);
     const double t = double(frame - a.frame) / double(b.frame - a.frame);
@@ -79,9 +79,9 @@ void validate_sequence_geometry(const SequenceSpec& seq, int width, int height)
     for (std::size_t i = 0; i < seq.lights.size(); ++i) {
         const RegionLight& l = seq.lights[i];
         if (l.x < 0 || l.y < 0 || l.x + l.w > width || l.y + l.h > height)
-            throw config::ConfigError(fmt::format(
-                "sequence.lights[{}].rect ({}): [{}, {}, {}, {}] is not inside the {}x{} array", i, l.origin, l.x, l.y,
-                l.w, l.h, width, height));
+            throw config::ConfigError(
+                fmt::format("sequence.lights[{}].rect ({}): [{}, {}, {}, {}] is not inside the {}x{} array", i,
+                            l.origin, l.x, l.y, l.w, l.h, width, height));
     }
 }
 
@@ -109,8 +109,7 @@ class SequenceSource final : public StimulusSource {
 public:
     SequenceSource(std::vector<cv::Mat_<double>> planes, SequenceSpec seq, int w, int h, std::string desc)
         : planes_(std::move(planes)), seq_(std::move(seq)), w_(w), h_(h), desc_(std::move(desc))
-    {
-    }
+    {}
     int width() const override { return w_; }
     int height() const override { return h_; }
     std::string describe() const override { return desc_; }
@@ -134,12 +133,14 @@ public:
         }
         if (g != 1.0) fs.photocurrent_a *= g;
         for (const RegionLight& l : seq_.lights)
-            if (index >= l.on && (l.off < 0 || index < l.off)) fs.photocurrent_a(cv::Rect(l.x, l.y, l.w, l.h)) *= l.gain;
+            if (index >= l.on && (l.off < 0 || index < l.off))
+                fs.photocurrent_a(cv::Rect(l.x, l.y, l.w, l.h)) *= l.gain;
         for (const Spot& s : seq_.spots) add_spot(fs.photocurrent_a, s, index);
         // Gains and spots multiply: a product can still overflow. No NaN/Inf reaches the ADC.
         if ((g != 1.0 || !seq_.lights.empty() || !seq_.spots.empty()) && !cv::checkRange(fs.photocurrent_a))
             throw config::ConfigError(fmt::format(
-                "frame {}: sequence.illumination / lights / spots give a non-finite photocurrent (lower the gains)", index));
+                "frame {}: sequence.illumination / lights / spots give a non-finite photocurrent (lower the gains)",
+                index));
         const double period = seq_.frame_period_s > 0.0 ? seq_.frame_period_s : t_max_s;
         fs.gain = flicker_segments(seq_.flicker, seq_.flicker.t_offset_s + index * period, t_max_s);
         return fs;

@@ -47,8 +47,7 @@ int integer(const YAML::Node& n, const std::string& where, const std::string& or
 
 void xy(const YAML::Node& n, const std::string& where, const std::string& origin, double& x, double& y)
 {
-    if (!n.IsSequence() || n.size() != 2)
-        fail(where, origin, fmt::format("expected [x, y], got '{}'", scalar_text(n)));
+    if (!n.IsSequence() || n.size() != 2) fail(where, origin, fmt::format("expected [x, y], got '{}'", scalar_text(n)));
     x = real(n[0], where + "[0]", origin);
     y = real(n[1], where + "[1]", origin);
 }
@@ -93,8 +92,7 @@ FileList parse_files(const YAML::Node& node, const std::string& origin)
     if (node.IsSequence()) {
         for (std::size_t i = 0; i < node.size(); ++i) {
             const std::string wi = fmt::format("{}[{}]", where, i);
-            if (!node[i].IsScalar() || node[i].Scalar().empty())
-                fail(wi, origin, "expected a file path");
+            if (!node[i].IsScalar() || node[i].Scalar().empty()) fail(wi, origin, "expected a file path");
             f.paths.push_back(node[i].Scalar());
         }
         return f;
@@ -108,9 +106,13 @@ FileList parse_files(const YAML::Node& node, const std::string& origin)
         int convs = 0;
         for (std::size_t i = 0; i < pattern.size(); ++i) {
             if (pattern[i] != '%') continue;
-            if (i + 1 < pattern.size() && pattern[i + 1] == '%') { ++i; continue; }
+            if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+                ++i;
+                continue;
+            }
             std::size_t j = i + 1;
-            while (j < pattern.size() && (std::isdigit(static_cast<unsigned char>(pattern[j])) || pattern[j] == '0')) ++j;
+            while (j < pattern.size() && (std::isdigit(static_cast<unsigned char>(pattern[j])) || pattern[j] == '0'))
+                ++j;
             if (j >= pattern.size() || pattern[j] != 'd')
                 fail(where + ".pattern", origin, fmt::format("'{}': only %d / %0Nd conversions are allowed", pattern));
             ++convs;
@@ -135,7 +137,8 @@ FileList parse_files(const YAML::Node& node, const std::string& origin)
         }
         return f;
     }
-    fail(where, origin, fmt::format("expected a list of paths or {{pattern, first, count}}, got '{}'", scalar_text(node)));
+    fail(where, origin,
+         fmt::format("expected a list of paths or {{pattern, first, count}}, got '{}'", scalar_text(node)));
 }
 
 Illumination parse_illumination(const YAML::Node& node, const std::string& origin)
@@ -170,11 +173,11 @@ Illumination parse_illumination(const YAML::Node& node, const std::string& origi
         IlluminationKey k{integer(keys[i][0], wi + "[0]", origin), real(keys[i][1], wi + "[1]", origin)};
         if (k.frame < 0) fail(wi, origin, fmt::format("frame {} is negative", k.frame));
         if (k.gain < 0.0) fail(wi, origin, fmt::format("gain {} is negative", k.gain));
-        if (il.interpolation == "log" && !(k.gain > 0.0))
-            fail(wi, origin, "log interpolation needs gains > 0");
+        if (il.interpolation == "log" && !(k.gain > 0.0)) fail(wi, origin, "log interpolation needs gains > 0");
         if (!il.keys.empty() && k.frame <= il.keys.back().frame)
-            fail(wi, origin, fmt::format("frame {} does not follow frame {}: key frames must be strictly increasing",
-                                         k.frame, il.keys.back().frame));
+            fail(wi, origin,
+                 fmt::format("frame {} does not follow frame {}: key frames must be strictly increasing", k.frame,
+                             il.keys.back().frame));
         il.keys.push_back(k);
     }
     return il;
@@ -235,8 +238,10 @@ std::vector<Spot> parse_spots(const YAML::Node& node, const std::string& origin)
             if (!n["frames"]) fail(wi + ".frames", origin, "a moving spot (with 'to') needs [first_frame, last_frame]");
             xy(n["to"], wi + ".to", origin, s.x1, s.y1);
         }
-        if (n["frames"]) frame_pair(n["frames"], wi + ".frames", origin, s.f0, s.f1);
-        else s.f0 = 0, s.f1 = std::numeric_limits<int>::max();
+        if (n["frames"])
+            frame_pair(n["frames"], wi + ".frames", origin, s.f0, s.f1);
+        else
+            s.f0 = 0, s.f1 = std::numeric_limits<int>::max();
         if (n["sigma"]) s.sigma_px = real(n["sigma"], wi + ".sigma", origin);
         // Bounds keep the pixel-integrated profile finite (erf differences, 6-sigma reach in int).
         if (!(s.sigma_px >= 1e-3 && s.sigma_px <= 1e5))
@@ -283,8 +288,8 @@ std::string show_files(const FileList& f)
 std::string show_illumination(const Illumination& il)
 {
     YAML::Emitter e;
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "interpolation" << YAML::Value << il.interpolation
-      << YAML::Key << "keys" << YAML::Value << YAML::BeginSeq;
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "interpolation" << YAML::Value << il.interpolation << YAML::Key
+      << "keys" << YAML::Value << YAML::BeginSeq;
     for (const auto& k : il.keys) e << YAML::BeginSeq << k.frame << k.gain << YAML::EndSeq;
     e << YAML::EndSeq << YAML::EndMap;
     return e.c_str();
@@ -296,8 +301,7 @@ std::string show_lights(const std::vector<RegionLight>& l)
     e << YAML::Flow << YAML::BeginSeq;
     for (const auto& x : l) {
         e << YAML::BeginMap << YAML::Key << "rect" << YAML::Value << YAML::BeginSeq << x.x << x.y << x.w << x.h
-          << YAML::EndSeq << YAML::Key << "gain" << YAML::Value << x.gain << YAML::Key << "on" << YAML::Value
-          << x.on;
+          << YAML::EndSeq << YAML::Key << "gain" << YAML::Value << x.gain << YAML::Key << "on" << YAML::Value << x.on;
         if (x.off >= 0) e << YAML::Key << "off" << YAML::Value << x.off;
         e << YAML::EndMap;
     }
@@ -326,8 +330,8 @@ std::string show_pan(const Pan& p)
     if (!p.enabled) return "~";
     YAML::Emitter e;
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "from" << YAML::Value << YAML::BeginSeq << p.x0 << p.y0
-      << YAML::EndSeq << YAML::Key << "to" << YAML::Value << YAML::BeginSeq << p.x1 << p.y1 << YAML::EndSeq
-      << YAML::Key << "frames" << YAML::Value << YAML::BeginSeq << p.f0 << p.f1 << YAML::EndSeq << YAML::EndMap;
+      << YAML::EndSeq << YAML::Key << "to" << YAML::Value << YAML::BeginSeq << p.x1 << p.y1 << YAML::EndSeq << YAML::Key
+      << "frames" << YAML::Value << YAML::BeginSeq << p.f0 << p.f1 << YAML::EndSeq << YAML::EndMap;
     return e.c_str();
 }
 

@@ -27,7 +27,7 @@ struct IlluminationKey {
 };
 struct Illumination {
     std::string interpolation = "linear";  // linear | log | step
-    std::vector<IlluminationKey> keys;      // strictly increasing frames; empty = gain 1
+    std::vector<IlluminationKey> keys;     // strictly increasing frames; empty = gain 1
     std::string origin;
 };
 
@@ -46,7 +46,7 @@ struct Spot {
     double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // centre, pixels of the array
     int f0 = 0, f1 = 0;
     double sigma_px = 1.0;
-    double peak_a = 0.0;                     // photocurrent at the centre of a pixel-centred spot (A)
+    double peak_a = 0.0;  // photocurrent at the centre of a pixel-centred spot (A)
     std::string origin;
 };
 
@@ -76,7 +76,7 @@ struct SequenceSpec {
     std::vector<Spot> spots;
     Pan pan;
     Flicker flicker;
-    double frame_period_s = 0.0;    // frame start spacing for flicker phase; 0 = t_max of the frame
+    double frame_period_s = 0.0;     // frame start spacing for flicker phase; 0 = t_max of the frame
     std::string after_end = "loop";  // loop | hold: frames past the end of sequence.files
 };
 

@@ -18,9 +18,9 @@ using nlohmann::json;
 
 namespace sehdr::app {
 
+using noise::dark_current_at;
 using noise::kBoltzmann_J_per_K;
 using noise::kElementaryCharge_C;
-using noise::dark_current_at;
 namespace emva = noise::emva;
 
 namespace {
@@ -74,10 +74,7 @@ Intervals intervals_for(double t_adj, double t_max, double v_reset, double vth, 
 
 }  // namespace
 
-double CharacterizationPlan::photons(double i_a) const
-{
-    return i_a * t_exp_s / (kElementaryCharge_C * eta_analytic);
-}
+double CharacterizationPlan::photons(double i_a) const { return i_a * t_exp_s / (kElementaryCharge_C * eta_analytic); }
 
 CharacterizationPlan plan_characterization(const FullConfig& cfg_in)
 {
@@ -110,15 +107,15 @@ CharacterizationPlan plan_characterization(const FullConfig& cfg_in)
     const double K_analytic = (e / c_px) / lsb;  // DN per electron
     const double drop_top_v = std::min((top - 0.5) * lsb - (adc.v_dark_v - core.pixel.v_reset_v),
                                        core.pixel.v_reset_v - core.pixel.vpx_floor_v);
-    const double dark_a = core.effects.noise_enabled
-                              ? dark_current_at(cfg.noise.noise.dark.large_a, cfg.noise.noise.dark,
-                                                cfg.noise.noise.temperature_k)
-                              : 0.0;
+    const double dark_a =
+        core.effects.noise_enabled
+            ? dark_current_at(cfg.noise.noise.dark.large_a, cfg.noise.noise.dark, cfg.noise.noise.temperature_k)
+            : 0.0;
     const double sat_light_e = drop_top_v * c_px / e - dark_a * t_exp / e;
     if (!(sat_light_e > 0))
-        throw config::ConfigError(fmt::format(
-            "adc.v_dark = {} V / adc.v_sat = {} V: the dark level already reaches the top code", adc.v_dark_v,
-            adc.v_sat_v));
+        throw config::ConfigError(
+            fmt::format("adc.v_dark = {} V / adc.v_sat = {} V: the dark level already reaches the top code",
+                        adc.v_dark_v, adc.v_sat_v));
     const double i_sat_light = sat_light_e * e / t_exp;
 
     // Frame plan: L dark, P pairs from dark to overdrive x saturation, L at 50 %.
@@ -152,8 +149,8 @@ CharacterizationPlan plan_characterization(const FullConfig& cfg_in)
 Characterization analyse_characterization(const CharacterizationPlan& plan, const std::vector<cv::Mat>& codes)
 {
     if (int(codes.size()) != plan.frames())
-        throw std::invalid_argument(fmt::format("characterize: {} code images for a plan of {} frames", codes.size(),
-                                                plan.frames()));
+        throw std::invalid_argument(
+            fmt::format("characterize: {} code images for a plan of {} frames", codes.size(), plan.frames()));
     const FullConfig& cfg = plan.cfg;
     const auto& core = cfg.core;
     const auto& kc = cfg.noise.characterize;
@@ -190,12 +187,12 @@ Characterization analyse_characterization(const CharacterizationPlan& plan, cons
     // ---- HDR dynamic ranges (one model, three definitions) ----
     const auto& px = core.pixel;
     const double vth = px.v_mid_v + core.buffers.offset_v;
-    const double d0 = px.v_reset_v - vth;              // Va headroom after RST
-    const double r = c_px / (px.m * px.c_a_f);          // a/b: Va slew per Vpx slew
-    const double swing = drop_top_v;                    // Vpx drop to the top code
+    const double d0 = px.v_reset_v - vth;       // Va headroom after RST
+    const double r = c_px / (px.m * px.c_a_f);  // a/b: Va slew per Vpx slew
+    const double swing = drop_top_v;            // Vpx drop to the top code
     const double t_min = kc.t_int_min_s + core.buffers.delay_s;
     const double t_max = core.sequencer.t_max_s;
-    const double floor_e = mu_e_min;                    // SNR = 1 (EMVA threshold, electrons)
+    const double floor_e = mu_e_min;  // SNR = 1 (EMVA threshold, electrons)
     // Inter-scene: uniform scenes the loop brings to mid-range, from the
     // darkest detected at T_max to the brightest whose mean crosses Vth at t_min.
     const double i_hi_inter = px.m * px.c_a_f * d0 / t_min;
@@ -234,8 +231,7 @@ Characterization analyse_characterization(const CharacterizationPlan& plan, cons
             auto F = [&](double b, double tm) {
                 double s = 0;
                 for (std::size_t k = 0; k < iv.delta.size(); ++k)
-                    if (iv.headroom[k] > 0)
-                        s += std::min(b * iv.delta[k], std::max(iv.headroom[k] / r, b * tm));
+                    if (iv.headroom[k] > 0) s += std::min(b * iv.delta[k], std::max(iv.headroom[k] / r, b * tm));
                 return s;
             };
             auto solve = [&](double tm) {  // F(b) = swing by bisection in log b
@@ -299,7 +295,7 @@ Characterization analyse_characterization(const CharacterizationPlan& plan, cons
     j["snr_max"] = std1288.snr_max;
     j["snr_max_db"] = std1288.snr_max_db;
     j["dynamic_range_db"] = std1288.dr_db;
-    j["dsnu_e"] = std1288.dsnu_e;    // null when the spatial dark variance is negative
+    j["dsnu_e"] = std1288.dsnu_e;  // null when the spatial dark variance is negative
     j["dsnu_dn"] = std1288.dsnu_dn;
     j["prnu_percent"] = std1288.prnu_percent;
     j["linearity_error_percent"] = std1288.linearity_error_percent;
@@ -336,7 +332,8 @@ Characterization analyse_characterization(const CharacterizationPlan& plan, cons
         const double ktc_e = nz.reset_ktc ? std::sqrt(kBoltzmann_J_per_K * nz.temperature_k * c_px) / e : 0.0;
         const double read_e = nz.read_sigma_v * c_px / e;
         const double dark_shot_e2 = nz.photon_shot ? dark_a * t_exp / e : 0.0;
-        const double dn_e = core.effects.noise_enabled ? std::sqrt(ktc_e * ktc_e + read_e * read_e + dark_shot_e2) : 0.0;
+        const double dn_e =
+            core.effects.noise_enabled ? std::sqrt(ktc_e * ktc_e + read_e * read_e + dark_shot_e2) : 0.0;
         out.dark_noise_analytic_e = dn_e;
         j["analytic"] = {{"system_gain_K_dn_per_e", K_analytic},
                          {"saturation_capacity_e", sat_light_e},
@@ -350,32 +347,36 @@ Characterization analyse_characterization(const CharacterizationPlan& plan, cons
     j["dr_inter_scene_db"] = dr_inter;
     j["dr_intra_scene_db"] = best_intra;
     j["dr_non_saturation_db"] = best_ns;
-    j["hdr"] = {
-        {"t_int_min_s", t_min},
-        {"t_max_s", t_max},
-        {"noise_floor_e", floor_e},
-        {"scene_mean_a", kc.scene_mean_a},
-        {"inter_scene", {{"i_max_a", i_hi_inter}, {"i_min_a", i_lo_inter},
-                         {"fit_only_db", dr_inter_fit},
-                         {"definition", "brightest uniform scene whose mean crosses Vth after t_int_min over the "
-                                        "darkest detected (SNR = 1) with T_max"}}},
-        {"intra_scene", {{"best_t_adj_s", best_intra_t},
-                         {"definition", "one frame at scene_mean: highest knee of the tone curve (above it the output "
-                                        "is flat) or saturation, over the SNR = 1 floor of a dark pixel"}}},
-        {"non_saturation", {{"best_t_adj_s", best_ns_t},
-                            {"definition", "one frame at scene_mean: brightest pixel that stays below the top code when "
-                                           "every self-stopped interval lasts at least t_int_min, over the same floor"}}},
-        {"per_t_adj", per_tadj},
-        {"reproduce_102_db", {{"inter_scene_t_int_min_s", t_min_for_102_inter},
-                              {"emva_noise_floor_e", floor_for_102_emva_e}}}};
+    j["hdr"] = {{"t_int_min_s", t_min},
+                {"t_max_s", t_max},
+                {"noise_floor_e", floor_e},
+                {"scene_mean_a", kc.scene_mean_a},
+                {"inter_scene",
+                 {{"i_max_a", i_hi_inter},
+                  {"i_min_a", i_lo_inter},
+                  {"fit_only_db", dr_inter_fit},
+                  {"definition", "brightest uniform scene whose mean crosses Vth after t_int_min over the "
+                                 "darkest detected (SNR = 1) with T_max"}}},
+                {"intra_scene",
+                 {{"best_t_adj_s", best_intra_t},
+                  {"definition", "one frame at scene_mean: highest knee of the tone curve (above it the output "
+                                 "is flat) or saturation, over the SNR = 1 floor of a dark pixel"}}},
+                {"non_saturation",
+                 {{"best_t_adj_s", best_ns_t},
+                  {"definition", "one frame at scene_mean: brightest pixel that stays below the top code when "
+                                 "every self-stopped interval lasts at least t_int_min, over the same floor"}}},
+                {"per_t_adj", per_tadj},
+                {"reproduce_102_db",
+                 {{"inter_scene_t_int_min_s", t_min_for_102_inter}, {"emva_noise_floor_e", floor_for_102_emva_e}}}};
     json pts = json::array();
     for (int k = 0; k < P; ++k)
-        pts.push_back({{"photons", mu_p[std::size_t(k)]}, {"mean_dn", mu_y[std::size_t(k)]},
+        pts.push_back({{"photons", mu_p[std::size_t(k)]},
+                       {"mean_dn", mu_y[std::size_t(k)]},
                        {"var_dn2", var_y[std::size_t(k)]},
                        {"var_quantized_model_dn2", emva::fitted_variance(qfit, mu_p[std::size_t(k)])}});
     j["points"] = pts;
-    j["dark"] = {{"mean_dn", mu_dark}, {"var_dn2", var_dark},
-                 {"var_quantized_model_dn2", emva::fitted_variance(qfit, 0.0)}};
+    j["dark"] = {
+        {"mean_dn", mu_dark}, {"var_dn2", var_dark}, {"var_quantized_model_dn2", emva::fitted_variance(qfit, 0.0)}};
     {
         // Non-uniformity histograms (EMVA 1288 section 8): the L-frame average
         // images, dark minus its mean (DN) and the 50 % response relative to
@@ -389,12 +390,16 @@ Characterization analyse_characterization(const CharacterizationPlan& plan, cons
                            {"prnu", histogram_json(prnu_img, 100.0 / (sb.frames * dmu), "%")},
                            {"frames_averaged", sd.frames}};
     }
-    j["fits"] = {{"ptc_slope", K}, {"ptc_offset", 0.0}, {"resp_slope", std1288.R_dn_per_photon},
-                 {"resp_offset", 0.0}, {"saturation_index", std1288.index_saturation},
+    j["fits"] = {{"ptc_slope", K},
+                 {"ptc_offset", 0.0},
+                 {"resp_slope", std1288.R_dn_per_photon},
+                 {"resp_offset", 0.0},
+                 {"saturation_index", std1288.index_saturation},
                  {"fit_max_index", std1288.index_fit_max},
                  {"linearity_min_index", std1288.index_linearity_min},
                  {"linearity_max_index", std1288.index_linearity_max},
-                 {"linearity_slope", std1288.linearity_slope}, {"linearity_offset", std1288.linearity_offset}};
+                 {"linearity_slope", std1288.linearity_slope},
+                 {"linearity_offset", std1288.linearity_offset}};
 
     return out;
 }
@@ -423,8 +428,8 @@ std::string summary_text(const Characterization& c, const fs::path& where)
         "  DSNU / PRNU           {} e- / {} %\n"
         "  HDR dynamic range     inter-scene {:.1f} dB, intra-scene {:.1f} dB, non-saturation {:.1f} dB\n"
         "  outputs in {}\n",
-        j["operating_point"]["exposure_s"].get<double>(), c.K_dn_per_e, c.K_quantization_corrected, c.K_analytic,
-        c.eta, dark, c.saturation_e, c.saturation_analytic_e, j["dynamic_range_db"].get<double>(),
+        j["operating_point"]["exposure_s"].get<double>(), c.K_dn_per_e, c.K_quantization_corrected, c.K_analytic, c.eta,
+        dark, c.saturation_e, c.saturation_analytic_e, j["dynamic_range_db"].get<double>(),
         bs["dynamic_range_quantization_corrected_db"].get<double>(), num("dsnu_e"), num("prnu_percent"),
         j["dr_inter_scene_db"].get<double>(), j["dr_intra_scene_db"].get<double>(),
         j["dr_non_saturation_db"].get<double>(), where.string());

@@ -52,11 +52,11 @@ CharacterizationPlan plan_characterization(const FullConfig& cfg);
 // project's own quantization-corrected estimates, the analytic values and the
 // HDR figures, with the per-point data.
 struct Characterization {
-    nlohmann::json json;              // everything written to characterization.json
+    nlohmann::json json;  // everything written to characterization.json
     double K_dn_per_e = 0, K_analytic = 0, K_quantization_corrected = 0;
     double saturation_e = 0, saturation_analytic_e = 0;
     double eta = 0, eta_analytic = 0;
-    double dark_noise_e = 0;          // the standard's sigma_d: an upper limit when quantization-limited
+    double dark_noise_e = 0;  // the standard's sigma_d: an upper limit when quantization-limited
     bool dark_noise_quantization_limited = false;
     double dark_noise_quantization_corrected_e = 0, dark_noise_analytic_e = 0;
 };

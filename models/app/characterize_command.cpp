@@ -115,16 +115,24 @@ void write_emva1288_series(const fs::path& out_dir, const CharacterizationPlan& 
     d << "# sehdr EMVA 1288 series, linear test mode, illumination variation at fixed exposure\n";
     d << "v 4.0\n" << fmt::format("n {} {} {}\n", adc.bits, W, H);
     d << fmt::format("d {}\n", exp_ns);
-    d << "i " << write(codes[0], "dark_000.png") << "\n" << "i " << write(codes[1], "dark_001.png") << "\n";
+    d << "i " << write(codes[0], "dark_000.png") << "\n"
+      << "i " << write(codes[1], "dark_001.png") << "\n";
     for (int k = 0; k < P; ++k) {
         d << fmt::format("b {} {:.6f}\n", exp_ns, plan.photons(plan.point_a[std::size_t(k)]));
         for (int f = 0; f < 2; ++f)
             d << "i " << write(codes[std::size_t(L + 2 * k + f)], fmt::format("bright_{:03d}_{}.png", k, f)) << "\n";
     }
     d << fmt::format("d {}\n", exp_ns);
-    for (int i = 0; i < L; ++i) d << "i " << (i < 2 ? fmt::format("dark_{:03d}.png", i) : write(codes[std::size_t(i)], fmt::format("dark_{:03d}.png", i))) << "\n";
+    for (int i = 0; i < L; ++i)
+        d << "i "
+          << (i < 2 ? fmt::format("dark_{:03d}.png", i)
+                    : write(codes[std::size_t(i)], fmt::format("dark_{:03d}.png", i)))
+          << "\n";
     d << fmt::format("b {} {:.6f}\n", exp_ns, plan.photons(plan.i50_a));
-    for (int i = 0; i < L; ++i) d << "i " << write(codes[codes.size() - std::size_t(L) + std::size_t(i)], fmt::format("spatial50_{:03d}.png", i)) << "\n";
+    for (int i = 0; i < L; ++i)
+        d << "i "
+          << write(codes[codes.size() - std::size_t(L) + std::size_t(i)], fmt::format("spatial50_{:03d}.png", i))
+          << "\n";
     if (!d) throw std::runtime_error("cannot write the emva1288 descriptor");
 }
 
@@ -171,8 +179,8 @@ int run_characterize_command(const CharacterizeArgs& args)
             fs::remove(*opt.stderr_file);
             if (!res.ok())
                 throw std::runtime_error(fmt::format("plot script {} failed ({}){}{}", script,
-                                                     res.started ? res.describe() : res.error,
-                                                     last.empty() ? "" : ": ", last));
+                                                     res.started ? res.describe() : res.error, last.empty() ? "" : ": ",
+                                                     last));
         }
         out->commit();
         if (!args.quiet) std::cout << summary_text(c, out->target());

@@ -21,9 +21,9 @@ class Registry;
 namespace sehdr::app {
 
 struct CharacterizeArgs {
-    std::string preset;               // empty = none (registered defaults)
-    std::string config_file;          // applied after the preset
-    std::vector<std::string> sets;    // KEY=VALUE, applied last
+    std::string preset;             // empty = none (registered defaults)
+    std::string config_file;        // applied after the preset
+    std::vector<std::string> sets;  // KEY=VALUE, applied last
     std::string out_dir;
     bool quiet = false;
 };

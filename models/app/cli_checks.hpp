@@ -23,7 +23,8 @@ inline CLI::Validator whole_number_at_least(long long lo)
             const std::string want = "a whole number >= " + std::to_string(lo);
             if (in.empty() || end != in.c_str() + in.size() || errno == ERANGE)
                 return "expected " + want + ", got '" + in + "'";
-            if (v < lo || v > hi) return in + " is out of range: expected " + want + " (at most " + std::to_string(hi) + ")";
+            if (v < lo || v > hi)
+                return in + " is out of range: expected " + want + " (at most " + std::to_string(hi) + ")";
             return {};
         },
         lo == 0 ? "NONNEGATIVE" : "INT>=" + std::to_string(lo));

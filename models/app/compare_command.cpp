@@ -1,5 +1,5 @@
-#include "pixel/pixel_area.hpp"
 #include "app/compare_command.hpp"
+#include "pixel/pixel_area.hpp"
 
 #include "app/exit_codes.hpp"
 #include "app/full_config.hpp"
@@ -40,13 +40,13 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Technique {
     std::string name;
-    std::string kind;         // sensor | baseline | reference
+    std::string kind;  // sensor | baseline | reference
     std::string description;
-    cv::Mat img;              // CV_8UC1
+    cv::Mat img;  // CV_8UC1
     int captures = 0, readouts = 0;
-    double energy_j = kNaN;   // energy of the delivered frame(s)
+    double energy_j = kNaN;            // energy of the delivered frame(s)
     double energy_to_result_j = kNaN;  // including the frames a loop needed to get there
-    double latency_s = kNaN;  // first integration start to the result at the host
+    double latency_s = kNaN;           // first integration start to the result at the host
     double t_adj_s = kNaN;
     int frames_to_result = 0;
     double motion_artefact = kNaN;
@@ -62,7 +62,10 @@ struct Csv {
             if (header[i] == name) return int(i);
         throw std::runtime_error("frames.csv has no column " + name);
     }
-    double real(std::size_t row, const std::string& name) const { return std::stod(rows.at(row).at(std::size_t(col(name)))); }
+    double real(std::size_t row, const std::string& name) const
+    {
+        return std::stod(rows.at(row).at(std::size_t(col(name))));
+    }
 };
 
 std::vector<std::string> split(const std::string& s, char sep)
@@ -130,9 +133,12 @@ cv::Mat tonemap(const std::string& op, const cv::Mat& radiance)
     cv::minMaxLoc(radiance, nullptr, &mx);
     const cv::Mat in = gray_to_bgr_float(radiance / (mx > 0 ? mx : 1.0));
     cv::Mat out;
-    if (op == "reinhard") cv::createTonemapReinhard(2.2f, 0.0f, 0.0f, 0.0f)->process(in, out);
-    else if (op == "drago") cv::createTonemapDrago(2.2f, 1.0f, 0.85f)->process(in, out);
-    else cv::createTonemapMantiuk(2.2f, 0.7f, 1.0f)->process(in, out);
+    if (op == "reinhard")
+        cv::createTonemapReinhard(2.2f, 0.0f, 0.0f, 0.0f)->process(in, out);
+    else if (op == "drago")
+        cv::createTonemapDrago(2.2f, 1.0f, 0.85f)->process(in, out);
+    else
+        cv::createTonemapMantiuk(2.2f, 0.7f, 1.0f)->process(in, out);
     return float_to_gray8(out);
 }
 
@@ -174,7 +180,8 @@ cv::Mat display_encode(const cv::Mat& img8, double gamma)
 {
     if (gamma == 1.0) return img8;
     cv::Mat lut(1, 256, CV_8U);
-    for (int c = 0; c < 256; ++c) lut.at<std::uint8_t>(c) = cv::saturate_cast<std::uint8_t>(255.0 * std::pow(c / 255.0, 1.0 / gamma));
+    for (int c = 0; c < 256; ++c)
+        lut.at<std::uint8_t>(c) = cv::saturate_cast<std::uint8_t>(255.0 * std::pow(c / 255.0, 1.0 / gamma));
     cv::Mat out;
     cv::LUT(img8, lut, out);
     return out;
@@ -202,7 +209,8 @@ int run_compare(const CompareArgs& args)
         for (const auto& s : args.sets) reg.set_assignment(s);
         validate_all(cfg);
         apply_scenario_extras(cfg);  // the default scenario's window light is part of frame 0
-        if (cfg.scene.sequence.frame_period_s == 0) cfg.scene.sequence.frame_period_s = cfg.core.sequencer.frame_period_s;
+        if (cfg.scene.sequence.frame_period_s == 0)
+            cfg.scene.sequence.frame_period_s = cfg.core.sequencer.frame_period_s;
         source = stimuli::make_stimulus(cfg.scene, cfg.core.array.width, cfg.core.array.height);
         if (args.exposure_ratios.empty()) throw config::ConfigError("--exposure-ratios: give at least one ratio");
         for (double r : args.exposure_ratios)
@@ -213,7 +221,8 @@ int run_compare(const CompareArgs& args)
         if (!(args.dual_ratio > 1)) throw config::ConfigError("--dual-ratio must be above 1");
         if (args.motion_frame < 0) throw config::ConfigError("--motion-frame must be >= 0");
         if (args.grid < 2) throw config::ConfigError("--grid needs at least 2 points");
-        if (!args.stack_dir.empty() && !std::filesystem::exists(std::filesystem::path(args.stack_dir) / "exposures.txt"))
+        if (!args.stack_dir.empty() &&
+            !std::filesystem::exists(std::filesystem::path(args.stack_dir) / "exposures.txt"))
             throw config::ConfigError(fmt::format("--stack {}: no exposures.txt there", args.stack_dir));
         out = std::make_unique<OutputDir>(args.out_dir);
         return -1;
@@ -232,7 +241,8 @@ int run_compare(const CompareArgs& args)
         // ---- the scene: frame 0 of the stimulus, or the radiance of a real stack
         cv::Mat_<double> scene = source->frame(0, t_max).photocurrent_a.clone();
         const auto& sq = cfg.scene.sequence;
-        const bool moving = args.stack_dir.empty() && (!sq.spots.empty() || sq.pan.enabled || sq.files.paths.size() > 1);
+        const bool moving =
+            args.stack_dir.empty() && (!sq.spots.empty() || sq.pan.enabled || sq.files.paths.size() > 1);
         std::vector<cv::Mat> stack_imgs;
         std::vector<float> stack_times;
         std::string scene_note = source->describe() + ", frame 0";
@@ -247,7 +257,8 @@ int run_compare(const CompareArgs& args)
                 double t = 0;
                 ls >> file >> t;
                 cv::Mat im = cv::imread((std::filesystem::path(args.stack_dir) / file).string(), cv::IMREAD_COLOR);
-                if (im.empty() || !(t > 0)) throw config::ConfigError(fmt::format("--stack: cannot use {} ({})", file, line));
+                if (im.empty() || !(t > 0))
+                    throw config::ConfigError(fmt::format("--stack: cannot use {} ({})", file, line));
                 cv::Mat small;
                 cv::resize(im, small, cv::Size(W, H), 0, 0, cv::INTER_AREA);
                 color.push_back(small);
@@ -287,7 +298,8 @@ int run_compare(const CompareArgs& args)
         const auto base_yaml = out->path("runs/base.yaml");
         {
             std::ofstream y(base_yaml);
-            y << "# sehdr compare: the run's configuration with its scene frozen at frame 0\n" << YAML::Dump(base) << "\n";
+            y << "# sehdr compare: the run's configuration with its scene frozen at frame 0\n"
+              << YAML::Dump(base) << "\n";
             if (!y) throw std::runtime_error("cannot write " + base_yaml.string());
         }
         std::vector<std::string> user_sets;
@@ -302,8 +314,9 @@ int run_compare(const CompareArgs& args)
             std::vector<std::string> argv{self_executable().string(), "run", "--config", base_yaml.string(), "--quiet"};
             for (const auto& s : user_sets) argv.insert(argv.end(), {"--set", s});
             for (const auto& s : sets) argv.insert(argv.end(), {"--set", s});
-            argv.insert(argv.end(), {"--set", "output.plots=false", "--set", "output.vcd=", "--set",
-                                     fmt::format("run.frames={}", frames), "--out", out->path("runs/" + name).string()});
+            argv.insert(argv.end(),
+                        {"--set", "output.plots=false", "--set", "output.vcd=", "--set",
+                         fmt::format("run.frames={}", frames), "--out", out->path("runs/" + name).string()});
             SpawnOptions opt;
             opt.stdout_file = opt.stderr_file = out->path("runs/" + name + ".log");
             opt.timeout = std::chrono::duration<double>(3600.0);
@@ -311,13 +324,15 @@ int run_compare(const CompareArgs& args)
             ++children;
             child_wall_s += res.wall_s;
             if (!res.ok())
-                throw std::runtime_error(fmt::format("technique capture '{}' failed ({}): see runs/{}.log", name,
-                                                     res.describe(), name));
+                throw std::runtime_error(
+                    fmt::format("technique capture '{}' failed ({}): see runs/{}.log", name, res.describe(), name));
             Child c{out->path("runs/" + name), {}};
             c.frames = read_csv(c.dir / "frames.csv");
             return c;
         };
-        auto frame_png = [](const Child& c, int frame) { return read_gray8(c.dir / fmt::format("frame_{:04d}.png", frame)); };
+        auto frame_png = [](const Child& c, int frame) {
+            return read_gray8(c.dir / fmt::format("frame_{:04d}.png", frame));
+        };
         auto shown = [&](const Child& c, int frame) { return display_encode(frame_png(c, frame), args.display_gamma); };
         auto latency = [](const Child& c, int row) {
             return c.frames.real(std::size_t(row), "host_arrival_s") - c.frames.real(0, "capture_start_s");
@@ -329,9 +344,7 @@ int run_compare(const CompareArgs& args)
         std::vector<Technique> techs;
         const std::string tmqi_note =
             (W >= quality::kTmqiMinSide && H >= quality::kTmqiMinSide) ? "" : "array too small for TMQI";
-        auto score = [&](const cv::Mat& img) {
-            return tmqi_note.empty() ? quality::tmqi(scene, img).q : kNaN;
-        };
+        auto score = [&](const cv::Mat& img) { return tmqi_note.empty() ? quality::tmqi(scene, img).q : kNaN; };
 
         // ---- global and the fixed-T_adj grid (fixed_best)
         std::vector<std::pair<double, Technique>> grid;
@@ -371,8 +384,9 @@ int run_compare(const CompareArgs& args)
                 }
                 Technique b = grid[best].second;
                 b.name = "fixed_best";
-                b.description = fmt::format("best of {} fixed T_adj (0 and octaves up to T_max) by TMQI: {} ms (an oracle: it needs the true scene)",
-                                            args.grid, grid[best].first * 1e3);
+                b.description = fmt::format(
+                    "best of {} fixed T_adj (0 and octaves up to T_max) by TMQI: {} ms (an oracle: it needs the true scene)",
+                    args.grid, grid[best].first * 1e3);
                 techs.push_back(b);
             }
         }
@@ -397,7 +411,8 @@ int run_compare(const CompareArgs& args)
             t.kind = "sensor";
             const bool locked = c.frames.rows[std::size_t(k)][std::size_t(ph)] == "locked";
             t.description = fmt::format("tuner.policy = {}: {} frame {} (T_adj {} ms)", p,
-                                        locked ? "first locked" : "never locked; last", k, c.frames.real(std::size_t(k), "t_adj_s") * 1e3);
+                                        locked ? "first locked" : "never locked; last", k,
+                                        c.frames.real(std::size_t(k), "t_adj_s") * 1e3);
             t.img = shown(c, k);
             t.captures = t.readouts = 1;
             t.energy_j = c.frames.real(std::size_t(k), "energy_j");
@@ -424,13 +439,16 @@ int run_compare(const CompareArgs& args)
         const double t_dual = std::clamp(std::min(t_metered, t_max), 1e-6, 4.0);
         const double readout = cfg.core.sequencer.t_row_s * H;
         auto linear_sets = [&](double t) {
-            const double tr = std::clamp(std::round(t * 1e6) / 1e6, 1e-6, 4.0 - readout - cfg.core.sequencer.t_reset_s - 2e-3);
+            const double tr =
+                std::clamp(std::round(t * 1e6) / 1e6, 1e-6, 4.0 - readout - cfg.core.sequencer.t_reset_s - 2e-3);
             return std::vector<std::string>{
                 "tuner.policy=fixed", "sequencer.linear_test_mode=true", fmt::format("sequencer.t_max={}", tr),
                 fmt::format("sequencer.t_adj={}", tr),
                 fmt::format("sequencer.frame_period={}", tr + cfg.core.sequencer.t_reset_s + readout + 1e-3)};
         };
-        auto exposure_of = [&](double t) { return std::clamp(std::round(t * 1e6) / 1e6, 1e-6, 4.0 - readout - cfg.core.sequencer.t_reset_s - 2e-3); };
+        auto exposure_of = [&](double t) {
+            return std::clamp(std::round(t * 1e6) / 1e6, 1e-6, 4.0 - readout - cfg.core.sequencer.t_reset_s - 2e-3);
+        };
 
         if (wanted("multi_exposure") || wanted("multi_exposure_debevec")) {
             std::vector<cv::Mat> caps, caps_shown;
@@ -480,7 +498,8 @@ int run_compare(const CompareArgs& args)
                 const cv::Mat m_moving = merge_mertens(mv_shown);
                 write_image(out->path("multi_exposure_moving.png"), m_moving);
                 ghost_mertens = rms(m_moving, merge_mertens(still_shown));
-                ghost_debevec = rms(merge_debevec_linear(mv, times, nullptr), merge_debevec_linear(still, times, nullptr));
+                ghost_debevec =
+                    rms(merge_debevec_linear(mv, times, nullptr), merge_debevec_linear(still, times, nullptr));
             }
             Technique m;
             m.kind = "baseline";
@@ -492,7 +511,8 @@ int run_compare(const CompareArgs& args)
             for (double r : args.exposure_ratios) ratios += (ratios.empty() ? "" : ", ") + fmt::format("{}", r);
             if (wanted("multi_exposure")) {
                 m.name = "multi_exposure";
-                m.description = fmt::format("{} linear captures at {} x {:.4g} ms, Mertens fusion", caps.size(), ratios, t0 * 1e3);
+                m.description =
+                    fmt::format("{} linear captures at {} x {:.4g} ms, Mertens fusion", caps.size(), ratios, t0 * 1e3);
                 m.img = merge_mertens(caps_shown);
                 m.motion_artefact = ghost_mertens;
                 techs.push_back(m);
@@ -524,7 +544,8 @@ int run_compare(const CompareArgs& args)
             d.name = "dual_exposure";
             d.kind = "baseline";
             d.description = fmt::format("split pixel: large and small photodiode (1/{}) read out at {:.4g} ms, "
-                                        "combined, Reinhard tone map", args.dual_ratio, exposure_of(t_dual) * 1e3);
+                                        "combined, Reinhard tone map",
+                                        args.dual_ratio, exposure_of(t_dual) * 1e3);
             d.img = tonemap("reinhard", e);
             d.captures = 1;
             d.readouts = 2;
@@ -555,7 +576,8 @@ int run_compare(const CompareArgs& args)
             Technique t;
             t.name = name;
             t.kind = "reference";
-            t.description = fmt::format("OpenCV {} tone map of the true scene luminance (gamma 2.2): an upper bound", op);
+            t.description =
+                fmt::format("OpenCV {} tone map of the true scene luminance (gamma 2.2): an upper bound", op);
             t.img = tonemap(op, scene);
             techs.push_back(t);
         }
@@ -576,8 +598,7 @@ int run_compare(const CompareArgs& args)
             ai.switch_m2 = cfg.core.pixel.area_switch_m2;
             ai.va_share = cfg.core.pixel.va_share;
             ff_sensor = pixel::estimate_area(ai).fill_factor_shared;
-        } catch (const std::invalid_argument&) {
-        }
+        } catch (const std::invalid_argument&) {}
         std::ofstream csv(out->path("compare.csv"));
         csv << "technique,kind,tmqi,tmqi_s,tmqi_n,sat_pixels,ceiling_clip_pixels,corr,codes_used,entropy_bits,"
                "dark_rms_contrast,mean_code,clip_code,captures,readouts,energy_j,energy_to_result_j,latency_s,frames_to_result,"
@@ -590,24 +611,40 @@ int run_compare(const CompareArgs& args)
             if (tmqi_note.empty()) q = quality::tmqi(scene, t.img);
             const auto f = quality::image_figures(t.img, scene);
             const auto m = corr_engine.measure(t.img);
-            csv << t.name << ',' << t.kind << ',' << real_text(q.q) << ',' << real_text(q.s) << ',' << real_text(q.n) << ','
-                << m.sat_pixels << ',' << f.ceiling_clip << ',' << real_text(m.corr) << ',' << f.codes_used << ','
-                << real_text(f.entropy_bits) << ',' << real_text(f.dark_rms_contrast) << ',' << real_text(f.mean_code) << ','
-                << f.clip_code << ',' << t.captures << ',' << t.readouts << ',' << real_text(t.energy_j) << ',' << real_text(t.energy_to_result_j)
-                << ',' << real_text(t.latency_s) << ',' << t.frames_to_result << ',' << real_text(t.t_adj_s) << ','
-                << real_text(t.motion_artefact) << ',' << real_text(t.kind == "sensor" ? ff_sensor : kNaN) << "\n";
+            csv << t.name << ',' << t.kind << ',' << real_text(q.q) << ',' << real_text(q.s) << ',' << real_text(q.n)
+                << ',' << m.sat_pixels << ',' << f.ceiling_clip << ',' << real_text(m.corr) << ',' << f.codes_used
+                << ',' << real_text(f.entropy_bits) << ',' << real_text(f.dark_rms_contrast) << ','
+                << real_text(f.mean_code) << ',' << f.clip_code << ',' << t.captures << ',' << t.readouts << ','
+                << real_text(t.energy_j) << ',' << real_text(t.energy_to_result_j) << ',' << real_text(t.latency_s)
+                << ',' << t.frames_to_result << ',' << real_text(t.t_adj_s) << ',' << real_text(t.motion_artefact)
+                << ',' << real_text(t.kind == "sensor" ? ff_sensor : kNaN) << "\n";
             cv::Mat hist = cv::Mat::zeros(256, 1, CV_64F);
             for (int i = 0; i < int(t.img.total()); ++i) hist.at<double>(t.img.data[i]) += 1;
             std::vector<double> hv(hist.begin<double>(), hist.end<double>());
-            jt.push_back({{"technique", t.name}, {"kind", t.kind}, {"description", t.description},
-                          {"image", t.name + ".png"}, {"tmqi", real_json(q.q)}, {"tmqi_s", real_json(q.s)},
-                          {"tmqi_n", real_json(q.n)}, {"ceiling_clip_pixels", f.ceiling_clip}, {"clip_code", f.clip_code}, {"top_code", f.top_code},
-                          {"sat_pixels", m.sat_pixels}, {"corr", real_json(m.corr)}, {"codes_used", f.codes_used},
-                          {"entropy_bits", f.entropy_bits}, {"dark_rms_contrast", f.dark_rms_contrast},
-                          {"mean_code", f.mean_code}, {"captures", t.captures}, {"readouts", t.readouts},
-                          {"energy_j", real_json(t.energy_j)}, {"energy_to_result_j", real_json(t.energy_to_result_j)},
-                          {"latency_s", real_json(t.latency_s)}, {"frames_to_result", t.frames_to_result},
-                          {"t_adj_s", real_json(t.t_adj_s)}, {"motion_artefact", real_json(t.motion_artefact)},
+            jt.push_back({{"technique", t.name},
+                          {"kind", t.kind},
+                          {"description", t.description},
+                          {"image", t.name + ".png"},
+                          {"tmqi", real_json(q.q)},
+                          {"tmqi_s", real_json(q.s)},
+                          {"tmqi_n", real_json(q.n)},
+                          {"ceiling_clip_pixels", f.ceiling_clip},
+                          {"clip_code", f.clip_code},
+                          {"top_code", f.top_code},
+                          {"sat_pixels", m.sat_pixels},
+                          {"corr", real_json(m.corr)},
+                          {"codes_used", f.codes_used},
+                          {"entropy_bits", f.entropy_bits},
+                          {"dark_rms_contrast", f.dark_rms_contrast},
+                          {"mean_code", f.mean_code},
+                          {"captures", t.captures},
+                          {"readouts", t.readouts},
+                          {"energy_j", real_json(t.energy_j)},
+                          {"energy_to_result_j", real_json(t.energy_to_result_j)},
+                          {"latency_s", real_json(t.latency_s)},
+                          {"frames_to_result", t.frames_to_result},
+                          {"t_adj_s", real_json(t.t_adj_s)},
+                          {"motion_artefact", real_json(t.motion_artefact)},
                           {"fill_factor", real_json(t.kind == "sensor" ? ff_sensor : kNaN)},
                           {"histogram", hv}});
         }
@@ -617,8 +654,13 @@ int run_compare(const CompareArgs& args)
         for (const auto& [t, g] : grid) fixed.push_back({{"t_adj_s", t}, {"tmqi", real_json(score(g.img))}});
         double smin, smax;
         cv::minMaxLoc(scene, &smin, &smax);
-        nlohmann::json j{{"scene", {{"describe", scene_note}, {"file", "scene_luminance.exr"}, {"unit", "A (large-photodiode photocurrent, proportional to luminance)"},
-                                    {"min", smin}, {"max", smax}, {"span_db", smin > 0 ? 20 * std::log10(smax / smin) : kNaN}}},
+        nlohmann::json j{{"scene",
+                          {{"describe", scene_note},
+                           {"file", "scene_luminance.exr"},
+                           {"unit", "A (large-photodiode photocurrent, proportional to luminance)"},
+                           {"min", smin},
+                           {"max", smax},
+                           {"span_db", smin > 0 ? 20 * std::log10(smax / smin) : kNaN}}},
                          {"array", {{"width", W}, {"height", H}}},
                          {"metered_exposure_s", t_metered},
                          {"multi_exposure_base_s", t0},
@@ -642,8 +684,10 @@ int run_compare(const CompareArgs& args)
         if (cfg.core.output.plots) {
             SpawnOptions opt;
             opt.stdout_file = opt.stderr_file = out->path("plots.log");
-            const auto res = run_process({"/usr/bin/python3", std::string(SEHDR_SOURCE_DIR) + "/scripts/plot_compare.py",
-                                          out->path("compare.json").parent_path().string()}, opt);
+            const auto res =
+                run_process({"/usr/bin/python3", std::string(SEHDR_SOURCE_DIR) + "/scripts/plot_compare.py",
+                             out->path("compare.json").parent_path().string()},
+                            opt);
             if (!res.ok()) std::cerr << "sehdr compare: warning: plots not rendered (see plots.log)\n";
         }
         out->commit();

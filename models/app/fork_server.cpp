@@ -16,8 +16,8 @@
 #include <filesystem>
 #include <malloc.h>
 #include <poll.h>
-#include <sys/mman.h>
 #include <spawn.h>
+#include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -90,10 +90,7 @@ bool read_fields(int fd, std::vector<std::string>& fields)
 // stdin "null" or "inherit", working directory ("" = the server's), argv...
 constexpr std::size_t kHeaderFields = 4;
 
-int open_out(const std::string& path)
-{
-    return ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-}
+int open_out(const std::string& path) { return ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644); }
 
 [[noreturn]] void child_fail(const std::string& what)
 {
@@ -218,8 +215,7 @@ bool ForkLauncher::start()
         return false;
     }
     // The very program this sweep runs, even if its file was replaced since.
-    const std::string self =
-        std::filesystem::exists("/proc/self/exe") ? "/proc/self/exe" : self_executable().string();
+    const std::string self = std::filesystem::exists("/proc/self/exe") ? "/proc/self/exe" : self_executable().string();
     std::vector<std::string> args_s = {self, kForkServerArg};
     std::vector<char*> args;
     for (auto& a : args_s) args.push_back(a.data());
@@ -262,8 +258,7 @@ void ForkLauncher::stop()
     ::close(to_server_);  // end of file: the server exits
     to_server_ = from_server_ = -1;
     int status = 0;
-    while (::waitpid(server_, &status, 0) < 0 && errno == EINTR) {
-    }
+    while (::waitpid(server_, &status, 0) < 0 && errno == EINTR) {}
     forget_child(server_);
     server_ = -1;
 }

@@ -1,7 +1,7 @@
 #include "app/full_config.hpp"
 
-#include "energy/energy_params.hpp"
 #include "app/sehdr_system.hpp"
+#include "energy/energy_params.hpp"
 #include "stimuli/stimulus.hpp"
 #include "switches/switch_kind.hpp"
 
@@ -22,20 +22,30 @@ void register_all(config::Registry& r, FullConfig& c)
     noise::register_noise_params(r, c.noise);
     energy::register_energy_params(r, c.energy);
     // Estimates of the prototype's test board (USB 2.0 bulk link; the paper gives no figures).
-    r.add_real("host_link.latency", &c.host.link_latency_s, 1e-3).unit("s").range(0, 1)
+    r.add_real("host_link.latency", &c.host.link_latency_s, 1e-3)
+        .unit("s")
+        .range(0, 1)
         .describe("one-way latency of a host-link transaction (frame transfer or register write); estimate");
-    r.add_real("host_link.bandwidth", &c.host.link_bandwidth_bps, 35e6).unit("B/s").range(0, 1e12).open_below()
+    r.add_real("host_link.bandwidth", &c.host.link_bandwidth_bps, 35e6)
+        .unit("B/s")
+        .range(0, 1e12)
+        .open_below()
         .describe("sustained payload bandwidth of the host link (frames FPGA -> PC); estimate");
-    r.add_int("scenario.dim_frame", &c.scenario.dim_frame, 0).range(0, 10000000)
+    r.add_int("scenario.dim_frame", &c.scenario.dim_frame, 0)
+        .range(0, 10000000)
         .describe("scenario extra: from this frame on the illumination is scaled by scenario.dim_factor "
                   "(a step in sequence.illumination); 0 = off; the embedded default scenario sets 20");
-    r.add_real("scenario.dim_factor", &c.scenario.dim_factor, 1.0).range(0, 1e6).open_below()
+    r.add_real("scenario.dim_factor", &c.scenario.dim_factor, 1.0)
+        .range(0, 1e6)
+        .open_below()
         .describe("scenario extra: illumination factor from scenario.dim_frame on; the default scenario sets 0.1");
     r.add_bool("scenario.window_light", &c.scenario.window_light, false)
         .describe("scenario extra: the window of builtin:room (columns 0.56..0.86, rows 0.12..0.56 of the array) "
                   "keeps its brightness from scenario.dim_frame on (a region light of gain 1/dim_factor); "
                   "needs scene.file = builtin:room; the default scenario sets true");
-    r.add_real("host.compute_time", &c.host.compute_time_s, 120e-6).unit("s").range(0, 1)
+    r.add_real("host.compute_time", &c.host.compute_time_s, 120e-6)
+        .unit("s")
+        .range(0, 1)
         .describe("host computation per frame annotated on the T_adj write (paper: 120 us on an i7-2640M)");
 }
 
@@ -66,7 +76,8 @@ void check_resource_limits(const FullConfig& c)
     // short t_max with a long frame period writes megabytes per frame.
     const auto& o = c.core.output;
     if (!o.vcd.empty() && o.vcd_samples_per_frame > 0) {
-        const double samples = double(o.vcd_samples_per_frame) * c.core.sequencer.frame_period_s / c.core.sequencer.t_max_s;
+        const double samples =
+            double(o.vcd_samples_per_frame) * c.core.sequencer.frame_period_s / c.core.sequencer.t_max_s;
         if (samples > double(max_vcd_samples_per_frame))
             throw config::ConfigError(fmt::format(
                 "output.vcd: output.vcd_samples_per_frame x sequencer.frame_period / sequencer.t_max = {} x {} s / {} s "
@@ -94,13 +105,15 @@ void check_resource_limits(const FullConfig& c)
         throw config::ConfigError(fmt::format(
             "host_link.bandwidth = {} B/s (latency {} s) needs {:.4g} s to deliver one {:.0f}-byte frame, longer than "
             "sequencer.frame_period = {} s: frames would queue without bound",
-            c.host.link_bandwidth_bps, c.host.link_latency_s, transfer_s, frame_bytes, c.core.sequencer.frame_period_s));
+            c.host.link_bandwidth_bps, c.host.link_latency_s, transfer_s, frame_bytes,
+            c.core.sequencer.frame_period_s));
     // The FPGA register file refuses some values the key ranges allow; say so before elaborating.
     try {
         fpga::RegisterBank probe(frame_settings_from(c.core), "fpga");
     } catch (const std::invalid_argument& e) {
         throw config::ConfigError(fmt::format(
-            "sequencer.t_adj / t_max / frame_period, switches.pulse_width: refused by the FPGA registers: {}", e.what()));
+            "sequencer.t_adj / t_max / frame_period, switches.pulse_width: refused by the FPGA registers: {}",
+            e.what()));
     }
 }
 
@@ -123,8 +136,9 @@ void validate_all(const FullConfig& c)
             c.tuner.delta_t_adj_s, c.core.switches.pulse_width_s));
     const double ns = c.tuner.delta_t_adj_s * 1e9;
     if (std::fabs(ns - std::round(ns)) > 1e-3)  // 1 ps: only decimal round-off passes
-        throw config::ConfigError(fmt::format("tuner.delta_t_adj = {} s is not a whole number of nanoseconds (register resolution)",
-                                              c.tuner.delta_t_adj_s));
+        throw config::ConfigError(
+            fmt::format("tuner.delta_t_adj = {} s is not a whole number of nanoseconds (register resolution)",
+                        c.tuner.delta_t_adj_s));
 }
 
 void apply_scenario_extras(FullConfig& c)
@@ -132,7 +146,8 @@ void apply_scenario_extras(FullConfig& c)
     const auto& x = c.scenario;
     auto& seq = c.scene.sequence;
     if (x.window_light && x.dim_frame == 0)
-        throw config::ConfigError("scenario.window_light = true needs scenario.dim_frame > 0 (the frame the room dims)");
+        throw config::ConfigError(
+            "scenario.window_light = true needs scenario.dim_frame > 0 (the frame the room dims)");
     if (x.window_light && c.scene.file != "builtin:room")
         throw config::ConfigError(fmt::format(
             "scene.file = {} is not builtin:room, but scenario.window_light = true would light builtin:room's "
@@ -141,9 +156,9 @@ void apply_scenario_extras(FullConfig& c)
             c.scene.file, x.dim_frame));
     if (x.dim_frame == 0) return;
     if (!seq.illumination.keys.empty())
-        throw config::ConfigError(fmt::format(
-            "scenario.dim_frame = {} and sequence.illumination both set the illumination: use one of them",
-            x.dim_frame));
+        throw config::ConfigError(
+            fmt::format("scenario.dim_frame = {} and sequence.illumination both set the illumination: use one of them",
+                        x.dim_frame));
     seq.illumination.interpolation = "step";
     seq.illumination.keys = {{0, 1.0}, {x.dim_frame, x.dim_factor}};
     seq.illumination.origin = "scenario.dim_frame";

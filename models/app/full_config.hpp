@@ -22,9 +22,9 @@ struct HostConfig {
 // sequence.illumination / sequence.lights by apply_scenario_extras, so that a
 // scene swap shows (and refuses) what it would otherwise inherit unnoticed.
 struct ScenarioExtras {
-    int dim_frame = 0;         // from this frame on the illumination is x dim_factor; 0 = off
-    double dim_factor = 1.0;   // illumination factor from dim_frame on
-    bool window_light = false; // builtin:room's window keeps its brightness from dim_frame on
+    int dim_frame = 0;          // from this frame on the illumination is x dim_factor; 0 = off
+    double dim_factor = 1.0;    // illumination factor from dim_frame on
+    bool window_light = false;  // builtin:room's window keeps its brightness from dim_frame on
 };
 
 struct FullConfig {
@@ -33,14 +33,14 @@ struct FullConfig {
     tuner::TunerConfig tuner;
     rc::RcConfig rc;
     HostConfig host;
-    noise::NoiseConfig noise;  // noise.*, mismatch.*, characterize.* (models/noise)
+    noise::NoiseConfig noise;     // noise.*, mismatch.*, characterize.* (models/noise)
     energy::Coefficients energy;  // energy.* (models/energy)
     ScenarioExtras scenario;
 };
 
 // Resource limits checked up front (derived from the model's costs; docs/cli.md).
-constexpr std::int64_t max_array_pixels = std::int64_t(1) << 25;      // 33.5 M: 8K UHD (7680x4320) fits
-constexpr std::int64_t max_flicker_events_per_frame = 10000;          // gain steps (kernel passes) per frame
+constexpr std::int64_t max_array_pixels = std::int64_t(1) << 25;  // 33.5 M: 8K UHD (7680x4320) fits
+constexpr std::int64_t max_flicker_events_per_frame = 10000;      // gain steps (kernel passes) per frame
 // Display-rate probe samples per frame period in a VCD (the sampler runs every
 // t_max / output.vcd_samples_per_frame over the whole frame period).
 constexpr std::int64_t max_vcd_samples_per_frame = 100000;

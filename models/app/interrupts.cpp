@@ -37,8 +37,7 @@ int next_id = 1;
 void watch(sigset_t set)
 {
     int sig = 0;
-    while (sigwait(&set, &sig) != 0) {
-    }
+    while (sigwait(&set, &sig) != 0) {}
     std::lock_guard<std::recursive_mutex> lock(registry_mutex());
     for (pid_t c : children()) ::kill(c, SIGKILL);
     std::error_code ec;

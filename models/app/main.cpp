@@ -16,8 +16,8 @@
 #include "app/interrupts.hpp"
 #include "app/redistribution_command.hpp"
 #include "app/run_command.hpp"
-#include "app/sweep_command.hpp"
 #include "app/spice_command.hpp"
+#include "app/sweep_command.hpp"
 #include "config/param_registry.hpp"
 #include "stimuli/image_header.hpp"
 
@@ -45,16 +45,16 @@ static int cli_main(int argc, char* argv[])
     sehdr::app::RunArgs run;
     auto* cmd_run = app.add_subcommand("run", "simulate frames of the closed loop (no --config: embedded default)");
     cmd_run->add_option("--config", run.config_file, "YAML configuration (SI units; unknown keys are errors)");
-    cmd_run->add_option("--set", run.sets, "override a key by its dotted path, e.g. --set pixel.v_mid=0.9")
-        ->take_all();
+    cmd_run->add_option("--set", run.sets, "override a key by its dotted path, e.g. --set pixel.v_mid=0.9")->take_all();
     cmd_run->add_option("--out", run.out_dir, "output directory")->capture_default_str();
     cmd_run->add_option("--frames", run.frames, "frames to simulate (overrides run.frames)")
         ->check(sehdr::app::whole_number_at_least(1));
     cmd_run->add_option("--vcd", run.vcd, "VCD file: any path; relative paths are inside --out");
     cmd_run->add_flag("--quiet", run.quiet, "no progress on stderr");
     cmd_run->add_flag("--check", run.check, "validate the configuration and load the scene, then stop");
-    cmd_run->add_option("--start-cache", run.start_cache,
-                        "reuse the builtin scene and default probe choice computed by earlier runs in this directory (same outputs)");
+    cmd_run->add_option(
+        "--start-cache", run.start_cache,
+        "reuse the builtin scene and default probe choice computed by earlier runs in this directory (same outputs)");
 
     sehdr::app::RedistributionArgs rd;
     auto* cmd_rd = app.add_subcommand("redistribution", "RC redistribution timing testbench (step test)");
@@ -65,7 +65,8 @@ static int cli_main(int argc, char* argv[])
     cmd_rd->add_option("--out", rd.out_dir, "output directory")->required();
 
     sehdr::app::CharacterizeArgs ch;
-    auto* cmd_ch = app.add_subcommand("characterize", "EMVA 1288 characterization in linear test mode, and the HDR DR figures");
+    auto* cmd_ch =
+        app.add_subcommand("characterize", "EMVA 1288 characterization in linear test mode, and the HDR DR figures");
     cmd_ch->add_option("--preset", ch.preset, "preset (prototype)");
     cmd_ch->add_option("--config", ch.config_file, "YAML configuration applied after the preset");
     cmd_ch->add_option("--set", ch.sets, "override a key by its dotted path")->take_all();
@@ -73,7 +74,8 @@ static int cli_main(int argc, char* argv[])
     cmd_ch->add_flag("--quiet", ch.quiet, "no progress on stderr");
 
     sehdr::app::SweepArgs sw;
-    auto* cmd_sw = app.add_subcommand("sweep", "design-space sweep: one `sehdr run` per point, results in DIR/sweep.csv");
+    auto* cmd_sw =
+        app.add_subcommand("sweep", "design-space sweep: one `sehdr run` per point, results in DIR/sweep.csv");
     cmd_sw->add_option("--spec", sw.spec_file, "sweep specification (YAML: base, set, grid, zip, random, objectives)");
     cmd_sw->add_option("--out", sw.out_dir, "sweep directory (a rerun with the same spec resumes)");
     cmd_sw->add_option("--engine", sw.engine, "local | parallel (GNU parallel) | slurm (sbatch --array)")
@@ -95,26 +97,40 @@ static int cli_main(int argc, char* argv[])
     cmd_sw->add_option("--partition", sw.engine_opts.partition, "slurm: sbatch --partition");
     cmd_sw->add_option("--account", sw.engine_opts.account, "slurm: sbatch --account");
     cmd_sw->add_option("--time", sw.engine_opts.time_limit, "slurm: sbatch --time per point");
-    cmd_sw->add_option("--sbatch-arg", sw.engine_opts.sbatch_args, "slurm: one more sbatch option, as --sbatch-arg=--mem=1G (repeatable)")
+    cmd_sw
+        ->add_option("--sbatch-arg", sw.engine_opts.sbatch_args,
+                     "slurm: one more sbatch option, as --sbatch-arg=--mem=1G (repeatable)")
         ->allow_extra_args(false);
     cmd_sw->add_flag("--wait", sw.engine_opts.wait, "slurm: wait for the array (sbatch --wait), then gather");
     sehdr::app::CompareArgs cmp;
-    auto* cmd_cmp = app.add_subcommand("compare", "one scene through every HDR technique: TMQI, clipping, contrast, energy");
+    auto* cmd_cmp =
+        app.add_subcommand("compare", "one scene through every HDR technique: TMQI, clipping, contrast, energy");
     cmd_cmp->add_option("--config", cmp.config_file, "YAML configuration (no --config: embedded default)");
     cmd_cmp->add_option("--set", cmp.sets, "override a key by its dotted path")->take_all();
     cmd_cmp->add_option("--out", cmp.out_dir, "output directory")->required();
-    cmd_cmp->add_option("--exposure-ratios", cmp.exposure_ratios, "multi_exposure: exposures as multiples of the metered one")
-        ->delimiter(',')->capture_default_str();
-    cmd_cmp->add_option("--display-gamma", cmp.display_gamma, "display gamma applied to raw sensor codes before scoring (1 = raw codes)")
+    cmd_cmp
+        ->add_option("--exposure-ratios", cmp.exposure_ratios,
+                     "multi_exposure: exposures as multiples of the metered one")
+        ->delimiter(',')
+        ->capture_default_str();
+    cmd_cmp
+        ->add_option("--display-gamma", cmp.display_gamma,
+                     "display gamma applied to raw sensor codes before scoring (1 = raw codes)")
         ->capture_default_str();
     cmd_cmp->add_option("--dual-ratio", cmp.dual_ratio, "dual_exposure: large/small photodiode sensitivity ratio")
         ->capture_default_str();
-    cmd_cmp->add_option("--grid", cmp.grid, "fixed_best: T_adj grid points (0 and octaves up to T_max)")->capture_default_str();
-    cmd_cmp->add_option("--loop-frames", cmp.loop_frames, "closed-loop policies: frames simulated")
-        ->check(sehdr::app::whole_number_at_least(1))->capture_default_str();
-    cmd_cmp->add_option("--motion-frame", cmp.motion_frame, "moving scenes: the multi-exposure burst captures frames F, F+1, ...")
+    cmd_cmp->add_option("--grid", cmp.grid, "fixed_best: T_adj grid points (0 and octaves up to T_max)")
         ->capture_default_str();
-    cmd_cmp->add_option("--stack", cmp.stack_dir, "exposure stack folder (exposures.txt + images): its radiance is the scene, its real captures a baseline");
+    cmd_cmp->add_option("--loop-frames", cmp.loop_frames, "closed-loop policies: frames simulated")
+        ->check(sehdr::app::whole_number_at_least(1))
+        ->capture_default_str();
+    cmd_cmp
+        ->add_option("--motion-frame", cmp.motion_frame,
+                     "moving scenes: the multi-exposure burst captures frames F, F+1, ...")
+        ->capture_default_str();
+    cmd_cmp->add_option(
+        "--stack", cmp.stack_dir,
+        "exposure stack folder (exposures.txt + images): its radiance is the scene, its real captures a baseline");
     cmd_cmp->add_option("--techniques", cmp.only, "only these techniques (comma-separated)")->delimiter(',');
     cmd_cmp->add_flag("--quiet", cmp.quiet, "no progress on stderr");
     sehdr::app::SpiceArgs sp;

@@ -60,8 +60,8 @@ void create_parents(const fs::path& dir, std::vector<fs::path>& created, const s
     if (!fs::is_directory(dir, ec))
         throw ConfigError(fmt::format("{} {}: {} is not a directory", option, shown, dir.string()));
     if (access(dir.c_str(), W_OK | X_OK) != 0)
-        throw ConfigError(fmt::format("{} {}: cannot write in {} ({})", option, shown, dir.string(),
-                                      std::strerror(errno)));
+        throw ConfigError(
+            fmt::format("{} {}: cannot write in {} ({})", option, shown, dir.string(), std::strerror(errno)));
 }
 
 void remove_created(std::vector<fs::path>& created)
@@ -82,8 +82,8 @@ bool process_gone(long pid)
 void check_name_length(const fs::path& p, const std::string& option)
 {
     const std::string name = p.filename().string();
-    const long max = pathconf(p.has_parent_path() && fs::exists(p.parent_path()) ? p.parent_path().c_str() : "/",
-                              _PC_NAME_MAX);
+    const long max =
+        pathconf(p.has_parent_path() && fs::exists(p.parent_path()) ? p.parent_path().c_str() : "/", _PC_NAME_MAX);
     const std::size_t limit = (max > 0 ? std::size_t(max) : 255) - staging_overhead;
     if (name.size() > limit)
         throw ConfigError(fmt::format("{} {}...: name of {} bytes is too long (at most {} bytes: the file system's "
@@ -135,8 +135,8 @@ OutputDir::OutputDir(const fs::path& target, const std::string& option)
             throw ConfigError(fmt::format("{} {}: exists and is not a directory", option, text));
         // Write bits cleared is the owner's "do not overwrite", also for root (whom access() lets through).
         if (access(target_.c_str(), W_OK | X_OK) != 0 ||
-            (fs::status(target_, ec).permissions() & (fs::perms::owner_write | fs::perms::group_write |
-                                                      fs::perms::others_write)) == fs::perms::none)
+            (fs::status(target_, ec).permissions() &
+             (fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write)) == fs::perms::none)
             throw ConfigError(fmt::format("{} {}: output directory is read-only (no write permission)", option, text));
     }
     const fs::path parent = target_.parent_path();
@@ -148,8 +148,8 @@ OutputDir::OutputDir(const fs::path& target, const std::string& option)
     if (!fs::create_directory(staging_, ec)) {
         forget_on_interrupt(cleanup_id_);
         remove_created(created_parents_);
-        throw ConfigError(fmt::format("{} {}: output directory is not writable ({})", option, text,
-                                      ec ? ec.message() : "exists"));
+        throw ConfigError(
+            fmt::format("{} {}: output directory is not writable ({})", option, text, ec ? ec.message() : "exists"));
     }
 }
 
@@ -177,8 +177,7 @@ fs::path OutputDir::stage_file(const fs::path& final_path, const std::string& op
 {
     const std::string text = final_path.string();
     if (text.empty()) throw ConfigError(fmt::format("{}: empty file name", option));
-    if (text.back() == '/')
-        throw ConfigError(fmt::format("{} {}: names a directory; give a file name", option, text));
+    if (text.back() == '/') throw ConfigError(fmt::format("{} {}: names a directory; give a file name", option, text));
     const fs::path abs = final_path.is_absolute() ? final_path : target_ / final_path;
     const fs::path norm = resolve(abs.string());
     const std::string leaf = abs.lexically_normal().filename().string();
@@ -191,15 +190,14 @@ fs::path OutputDir::stage_file(const fs::path& final_path, const std::string& op
     if (fs::exists(norm, ec) && access(norm.c_str(), W_OK) != 0)
         throw ConfigError(fmt::format("{} {}: exists and is read-only", option, text));
     create_parents(norm.parent_path(), created_parents_, option, text);
-    const fs::path staged =
-        norm.parent_path() / fmt::format(".{}.partial-{}", norm.filename().string(), ::getpid());
+    const fs::path staged = norm.parent_path() / fmt::format(".{}.partial-{}", norm.filename().string(), ::getpid());
     const int id = remove_on_interrupt(staged);
     {
         std::ofstream probe(staged, std::ios::binary | std::ios::trunc);
         if (!probe) {
             forget_on_interrupt(id);
-            throw ConfigError(fmt::format("{} {}: cannot write beside it in {}", option, text,
-                                          norm.parent_path().string()));
+            throw ConfigError(
+                fmt::format("{} {}: cannot write beside it in {}", option, text, norm.parent_path().string()));
         }
     }
     externals_.push_back({staged, norm, id});
@@ -225,8 +223,8 @@ void OutputDir::commit()
             std::error_code back;
             fs::rename(old, target_, back);
             forget_on_interrupt(old_id);
-            throw std::runtime_error(fmt::format("cannot move the new output into {}: {}", target_.string(),
-                                                 ec.message()));
+            throw std::runtime_error(
+                fmt::format("cannot move the new output into {}: {}", target_.string(), ec.message()));
         }
         fs::remove_all(old, ec);
         forget_on_interrupt(old_id);

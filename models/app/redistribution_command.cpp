@@ -40,17 +40,14 @@ void check_redistribution_args(const RedistributionArgs& a)
                                       "pixels for the step test",
                                       a.height));
     if (!std::isfinite(a.r_on_ohm) || !(a.r_on_ohm > 0.0))
-        throw ConfigError(
-            fmt::format("--r-on (switches.r_on) = {}: must be a finite value > 0 Ohm", a.r_on_ohm));
+        throw ConfigError(fmt::format("--r-on (switches.r_on) = {}: must be a finite value > 0 Ohm", a.r_on_ohm));
     if (!std::isfinite(a.c_a_f) || !(a.c_a_f > 0.0))
-        throw ConfigError(
-            fmt::format("--c-a (pixel.c_a) = {}: must be a finite value > 0 F", a.c_a_f));
+        throw ConfigError(fmt::format("--c-a (pixel.c_a) = {}: must be a finite value > 0 F", a.c_a_f));
     // The ranges of switches.r_on and pixel.c_a, and a time constant the pulse-width
     // sweep can resolve (outside it the widths print as null or absurd values).
     if (a.r_on_ohm > 1e12)
         throw ConfigError(fmt::format("--r-on (switches.r_on) = {} Ohm is out of range (0, 1e+12]", a.r_on_ohm));
-    if (a.c_a_f > 1e-9)
-        throw ConfigError(fmt::format("--c-a (pixel.c_a) = {} F is out of range (0, 1e-09]", a.c_a_f));
+    if (a.c_a_f > 1e-9) throw ConfigError(fmt::format("--c-a (pixel.c_a) = {} F is out of range (0, 1e-09]", a.c_a_f));
     const double tau = a.r_on_ohm * a.c_a_f;
     if (!(tau >= 1e-15 && tau <= 1.0))
         throw ConfigError(fmt::format("--r-on x --c-a = {} s: the time constant must lie in [1e-15, 1] s", tau));
@@ -73,10 +70,7 @@ std::string redistribution_json(const RedistributionArgs& a, const rc::Redistrib
     j["tau_slow_s"] = r.tau_slow_s;
     j["pulse_width_s_for_residual"] = json::object();
     for (const auto& [k, v] : r.width_for_residual) j["pulse_width_s_for_residual"][k] = v;
-    j["inputs"] = {{"width", a.width},
-                   {"height", a.height},
-                   {"r_on_ohm", a.r_on_ohm},
-                   {"c_a_f", a.c_a_f}};
+    j["inputs"] = {{"width", a.width}, {"height", a.height}, {"r_on_ohm", a.r_on_ohm}, {"c_a_f", a.c_a_f}};
     j["width"] = a.width;
     j["height"] = a.height;
     j["r_on_ohm"] = a.r_on_ohm;
@@ -94,8 +88,7 @@ std::string redistribution_json(const RedistributionArgs& a, const rc::Redistrib
     const double c_est = (a.width == a.height) ? 4.0 / 3.141592653589793 : 2.0 / 3.141592653589793;
     j["pulse_width_s_for_residual_slowest_mode_estimate"] = json::object();
     for (const auto& [eps, key] : rc::residual_targets())
-        j["pulse_width_s_for_residual_slowest_mode_estimate"][key] =
-            r.tau_slow_s * std::log(c_est / eps);
+        j["pulse_width_s_for_residual_slowest_mode_estimate"][key] = r.tau_slow_s * std::log(c_est / eps);
     j["residual_monotone"] = r.residual_monotone;
     j["step"] = fmt::format("1 V on nodes with column < {} and row < {}, 0 V elsewhere, no "
                             "photocurrent; N = max(W,H) = {}",

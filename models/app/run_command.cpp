@@ -1,7 +1,7 @@
 #include "app/run_command.hpp"
 
-#include "app/full_config.hpp"
 #include "app/exit_codes.hpp"
+#include "app/full_config.hpp"
 #include "app/output_dir.hpp"
 #include "app/run_outputs.hpp"
 #include "app/sehdr_system.hpp"
@@ -142,9 +142,9 @@ int run_simulation(const RunArgs& args)
             ++done;
             const auto now = std::chrono::steady_clock::now();
             if (!args.quiet && (now - last_progress > std::chrono::seconds(2) || done == frames)) {
-                std::cerr << fmt::format("sehdr: frame {}/{}  T_adj {:.4g} ms  sat {}  corr {:.4f}  {}\n",
-                                         done, frames, double(t.info.t_adj_ps) / 1e9, t.metrics.sat_pixels,
-                                         t.metrics.corr, tuner::phase_name(t.decision.phase));
+                std::cerr << fmt::format("sehdr: frame {}/{}  T_adj {:.4g} ms  sat {}  corr {:.4f}  {}\n", done, frames,
+                                         double(t.info.t_adj_ps) / 1e9, t.metrics.sat_pixels, t.metrics.corr,
+                                         tuner::phase_name(t.decision.phase));
                 last_progress = now;
             }
             if (done >= frames) sc_core::sc_stop();
@@ -161,10 +161,9 @@ int run_simulation(const RunArgs& args)
         const double sim_s = sc_core::sc_time_stamp().to_seconds();
         if (tf) sc_core::sc_close_vcd_trace_file(tf);
         if (done < frames)
-            throw std::runtime_error(fmt::format("the loop delivered {} of {} frames (simulated {} s)", done,
-                                                 frames, sim_s));
-        const double wall_s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+            throw std::runtime_error(
+                fmt::format("the loop delivered {} of {} frames (simulated {} s)", done, frames, sim_s));
+        const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
         outputs.finish(top, *source, sim_s, wall_s, !vcd_path.empty());
         out->commit();
         if (!args.quiet)

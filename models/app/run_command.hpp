@@ -12,14 +12,14 @@ class Registry;
 namespace sehdr::app {
 
 struct RunArgs {
-    std::string config_file;          // empty = the embedded default scenario
-    std::vector<std::string> sets;    // KEY=VALUE overrides, in order
+    std::string config_file;        // empty = the embedded default scenario
+    std::vector<std::string> sets;  // KEY=VALUE overrides, in order
     std::string out_dir = "out";
-    int frames = 0;                   // 0 = run.frames
-    std::string vcd;                  // empty = output.vcd
+    int frames = 0;   // 0 = run.frames
+    std::string vcd;  // empty = output.vcd
     bool quiet = false;
-    bool check = false;               // validate config and scene, simulate nothing
-    std::string start_cache;          // directory of the start-up cache (app/startup_cache.hpp); empty = none
+    bool check = false;       // validate config and scene, simulate nothing
+    std::string start_cache;  // directory of the start-up cache (app/startup_cache.hpp); empty = none
 };
 
 // Makes this process use the start-up cache in `dir` (builtin scenes, default probes).

@@ -1,5 +1,5 @@
-#include "pixel/pixel_area.hpp"
 #include "app/run_outputs.hpp"
+#include "pixel/pixel_area.hpp"
 
 #include "app/sehdr_system.hpp"
 #include "app/subprocess.hpp"
@@ -27,8 +27,7 @@ namespace {
 
 void write_image(const std::filesystem::path& p, const cv::Mat& m)
 {
-    if (!cv::imwrite(p.string(), m))
-        throw std::runtime_error(fmt::format("cannot write {}", p.string()));
+    if (!cv::imwrite(p.string(), m)) throw std::runtime_error(fmt::format("cannot write {}", p.string()));
 }
 
 // Shortest text that reads back to the same double.
@@ -63,8 +62,7 @@ void copy_vcd_normalised(const std::filesystem::path& raw, const std::filesystem
     (void)replaced;
     o << head;
     std::vector<char> buf(1 << 20);
-    while (in.read(buf.data(), std::streamsize(buf.size())) || in.gcount() > 0)
-        o.write(buf.data(), in.gcount());
+    while (in.read(buf.data(), std::streamsize(buf.size())) || in.gcount() > 0) o.write(buf.data(), in.gcount());
     if (in.bad()) throw std::runtime_error(fmt::format("cannot read {}", raw.string()));
     o.close();
     if (!o) throw std::runtime_error(fmt::format("cannot write {} (disk full?)", out.string()));
@@ -136,8 +134,8 @@ void RunOutputs::frame(const sc::TunedFrame& t, const cv::Mat& codes)
 {
     const auto& d = t.decision;
     csv_ << t.info.frame << ',' << csv_real(double(t.info.t_adj_ps) / 1e12) << ',' << t.metrics.sat_pixels << ','
-         << csv_real(t.metrics.corr) << ',' << tuner::phase_name(d.phase) << ',' << csv_real(t.mean_code) << ',' << d.event << ','
-         << csv_real(d.next_t_adj_s) << ',' << csv_real(d.t_prev_s) << ',' << d.prev_sat << ','
+         << csv_real(t.metrics.corr) << ',' << tuner::phase_name(d.phase) << ',' << csv_real(t.mean_code) << ','
+         << d.event << ',' << csv_real(d.next_t_adj_s) << ',' << csv_real(d.t_prev_s) << ',' << d.prev_sat << ','
          << csv_real(d.prev_corr) << ',' << csv_real(t.info.capture_start.to_seconds()) << ','
          << csv_real(t.info.capture_end.to_seconds()) << ',' << csv_real(t.arrived.to_seconds()) << ','
          << csv_real(t.t_adj_written.to_seconds()) << ',';
@@ -151,8 +149,7 @@ void RunOutputs::frame(const sc::TunedFrame& t, const cv::Mat& codes)
     energy_per_frame_j_.push_back(ej);
     if (!csv_) throw std::runtime_error("cannot write frames.csv");
     const int every = cfg_.core.output.png_every;
-    if (every > 0 && t.info.frame % every == 0)
-    {
+    if (every > 0 && t.info.frame % every == 0) {
         write_image(dir_.path(fmt::format("frame_{:04d}.png", t.info.frame)), codes_to_8bit(codes, cfg_.core.adc.bits));
         if (cfg_.core.adc.bits > 8) {
             // The 8-bit picture rescales; the raw codes keep every ADC level.
@@ -166,8 +163,8 @@ void RunOutputs::frame(const sc::TunedFrame& t, const cv::Mat& codes)
     last_.decision = t.decision;
 }
 
-void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& source, double sim_s,
-                        double wall_s, bool have_vcd)
+void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& source, double sim_s, double wall_s,
+                        bool have_vcd)
 {
     csv_.close();
     if (!csv_) throw std::runtime_error("cannot write frames.csv");
@@ -206,23 +203,28 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
         ai.switch_m2 = cfg_.core.pixel.area_switch_m2;
         ai.va_share = cfg_.core.pixel.va_share;
         const auto a = pixel::estimate_area(ai);
-        j["pixel_area"] = {{"architecture", top.chip.array.architecture().name()},
-                           {"va_share", ai.va_share},
-                           {"fill_factor_unshared", a.fill_factor_unshared},
-                           {"fill_factor_shared", a.fill_factor_shared},
-                           {"freed_per_pixel_m2", a.freed_per_pixel_m2},
-                           {"per_node_m2", a.per_node_m2},
-                           {"nodes", top.chip.array.architecture().node_width() * top.chip.array.architecture().node_height()}};
+        j["pixel_area"] = {
+            {"architecture", top.chip.array.architecture().name()},
+            {"va_share", ai.va_share},
+            {"fill_factor_unshared", a.fill_factor_unshared},
+            {"fill_factor_shared", a.fill_factor_shared},
+            {"freed_per_pixel_m2", a.freed_per_pixel_m2},
+            {"per_node_m2", a.per_node_m2},
+            {"nodes", top.chip.array.architecture().node_width() * top.chip.array.architecture().node_height()}};
     }
     nlohmann::json seq = nlohmann::json::array();
     for (const double t : t_adj_s_per_frame_) seq.push_back(t);
     j["t_adj_s_per_frame"] = seq;
     if (!t_adj_s_per_frame_.empty()) {
         const auto& d = last_.decision;
-        j["final_tuner_state"] = {{"policy", cfg_.tuner.policy}, {"phase", tuner::phase_name(d.phase)}, {"event", d.event},
-                                  {"next_t_adj_s", d.next_t_adj_s}, {"t_prev_s", d.t_prev_s},
-                                  {"prev_sat", d.prev_sat},
-                                  {"prev_corr", std::isfinite(d.prev_corr) ? nlohmann::json(d.prev_corr) : nlohmann::json("-inf")}};
+        j["final_tuner_state"] = {
+            {"policy", cfg_.tuner.policy},
+            {"phase", tuner::phase_name(d.phase)},
+            {"event", d.event},
+            {"next_t_adj_s", d.next_t_adj_s},
+            {"t_prev_s", d.t_prev_s},
+            {"prev_sat", d.prev_sat},
+            {"prev_corr", std::isfinite(d.prev_corr) ? nlohmann::json(d.prev_corr) : nlohmann::json("-inf")}};
     }
     j["energy_j_per_frame"] = energy_per_frame_j_;
     double etot = 0;
@@ -231,9 +233,12 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
                      {"per_frame_mean", energy_per_frame_j_.empty() ? 0.0 : etot / double(energy_per_frame_j_.size())},
                      {"last_frame", energy_per_frame_j_.empty() ? 0.0 : energy_per_frame_j_.back()},
                      {"last_frame_breakdown",
-                      {{"gl_en_gate", last_breakdown_.gl_en_gate_j}, {"charge_sharing", last_breakdown_.charge_sharing_j},
-                       {"buffers", last_breakdown_.buffers_j}, {"reset", last_breakdown_.reset_j},
-                       {"adc", last_breakdown_.adc_j}, {"readout", last_breakdown_.readout_j},
+                      {{"gl_en_gate", last_breakdown_.gl_en_gate_j},
+                       {"charge_sharing", last_breakdown_.charge_sharing_j},
+                       {"buffers", last_breakdown_.buffers_j},
+                       {"reset", last_breakdown_.reset_j},
+                       {"adc", last_breakdown_.adc_j},
+                       {"readout", last_breakdown_.readout_j},
                        {"host_link", last_breakdown_.host_link_j}}},
                      {"model", "docs/models/energy.md; coefficients under config.energy"}};
     j["frames"] = t_adj_s_per_frame_.size();
@@ -242,7 +247,8 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
     j["gl_en_pulses"] = top.chip.switches.pulses();
     j["register_writes"] = top.host.register_writes();
     // Wall-clock figures vary run to run; everything else in the outputs is reproducible.
-    j["timing"] = {{"wall_s", wall_s}, {"frames_per_wall_s", double(t_adj_s_per_frame_.size()) / wall_s},
+    j["timing"] = {{"wall_s", wall_s},
+                   {"frames_per_wall_s", double(t_adj_s_per_frame_.size()) / wall_s},
                    {"note", "wall-clock: the only non-reproducible entries of the outputs"}};
     for (const auto& [phase, t] : phase_wall_s) j["timing"][phase] = t;
     const auto write_summary = [&] {
@@ -264,8 +270,8 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
             for (std::string l; std::getline(log, l);)
                 if (!l.empty()) last = l;
             throw std::runtime_error(fmt::format("plot script {} failed ({}){}{}", script,
-                                                 res.started ? res.describe() : res.error,
-                                                 last.empty() ? "" : ": ", last));
+                                                 res.started ? res.describe() : res.error, last.empty() ? "" : ": ",
+                                                 last));
         }
         j["plots"] = "rendered: index.md, plots/*.png";
     }

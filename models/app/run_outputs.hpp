@@ -12,8 +12,8 @@
 #include "sc/sensor_chip.hpp"
 
 #include <filesystem>
-#include <map>
 #include <fstream>
+#include <map>
 
 namespace sehdr::app {
 
@@ -28,11 +28,11 @@ public:
     // staged for `output.vcd` (inside --out, or beside a path outside it).
     std::filesystem::path vcd_raw_path() const;
     void stage_vcd(const std::string& final_path);
-    void analog_frame(const sc::AnalogFrame& a);  // at the end of each integration
+    void analog_frame(const sc::AnalogFrame& a);                // at the end of each integration
     void frame(const sc::TunedFrame& t, const cv::Mat& codes);  // after each tuner decision
     // Closes the CSV, normalises the VCD header, writes summary.json, renders plots.
-    void finish(const sehdr_system& top, const stimuli::StimulusSource& source, double sim_s,
-                double wall_s, bool have_vcd);
+    void finish(const sehdr_system& top, const stimuli::StimulusSource& source, double sim_s, double wall_s,
+                bool have_vcd);
 
     // The columns of frames.csv, in order (a contract: docs/design.md §7).
     static const char* csv_header();

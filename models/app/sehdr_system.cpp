@@ -13,9 +13,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <utility>
 #include <numeric>
 #include <sstream>
+#include <utility>
 
 namespace sehdr::app {
 
@@ -24,8 +24,8 @@ std::uint64_t to_ps(double s) { return std::uint64_t(std::llround(s * 1e9)) * 10
 
 std::unique_ptr<tuner::Policy> policy_for(const FullConfig& c)
 {
-    return tuner::make_policy(c.tuner, std::int64_t(c.core.array.width) * c.core.array.height,
-                              c.core.sequencer.t_max_s, c.core.sequencer.t_adj_s);
+    return tuner::make_policy(c.tuner, std::int64_t(c.core.array.width) * c.core.array.height, c.core.sequencer.t_max_s,
+                              c.core.sequencer.t_adj_s);
 }
 }  // namespace
 
@@ -40,8 +40,7 @@ fpga::FrameSettings frame_settings_from(const config::CoreConfig& c)
     return s;
 }
 
-sehdr_system::sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg,
-                           const stimuli::StimulusSource& source)
+sehdr_system::sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg, const stimuli::StimulusSource& source)
     : sc_core::sc_module(nm),
       rst("RST"),
       gl_en("GL_EN"),
@@ -49,8 +48,8 @@ sehdr_system::sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg,
       frame_irq("FRAME_IRQ"),
       linear_mode("LINEAR_MODE"),
       t_max_ps("T_MAX_PS"),
-      fpga("fpga", frame_settings_from(cfg.core), cfg.core.array.width, cfg.core.array.height,
-           cfg.core.adc.bits, sc_core::sc_time(cfg.core.sequencer.t_reset_s, sc_core::SC_SEC),
+      fpga("fpga", frame_settings_from(cfg.core), cfg.core.array.width, cfg.core.array.height, cfg.core.adc.bits,
+           sc_core::sc_time(cfg.core.sequencer.t_reset_s, sc_core::SC_SEC),
            sc_core::sc_time(cfg.core.sequencer.t_row_s, sc_core::SC_SEC)),
       chip("chip", cfg.core, source),
       host("host",
@@ -100,8 +99,9 @@ sehdr_system::sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg,
         const auto& ci = cfg.rc.charge_injection;
         if (ci.enabled) {
             const rc::ChargeInjectionParams p{ci.q_per_switch_c, ci.sigma_c, ci.seed};
-            chip.array.switch_open_dv_v = c_a_mismatch ? rc::charge_injection_dv(c_a_plane, p)
-                                                       : rc::charge_injection_dv(node_w, node_h, cfg.core.pixel.c_a_f, p);
+            chip.array.switch_open_dv_v = c_a_mismatch
+                                              ? rc::charge_injection_dv(c_a_plane, p)
+                                              : rc::charge_injection_dv(node_w, node_h, cfg.core.pixel.c_a_f, p);
         }
     }
     if (cfg.core.effects.noise_enabled || cfg.core.effects.mismatch_enabled) {
@@ -163,12 +163,13 @@ void sehdr_system::add_default_probes(const stimuli::StimulusSource& source, dou
         const auto& e = in.e;
         static_assert(sizeof(kernels::ElectricalParams) == 9 * sizeof(double),
                       "a new ElectricalParams field belongs in the probe cache key");
-        key = fmt::format("default probes v1 plane={} step={} t_tuned={} t_max={} pulse={} v_top={} c_px={} e={},{},{},{},"
-                          "{},{},{},{},{} gain=",
-                          key_plane(I), s, key_real(t_tuned), key_real(in.t_max_s), key_real(in.pulse_width_s),
-                          key_real(v_top), key_real(cfg_.core.pixel.c_px_f), key_real(e.v_reset_v),
-                          key_real(e.v_mid_v), key_real(e.va_floor_v), key_real(e.vpx_floor_v), key_real(e.c_px_f),
-                          key_real(e.c_a_f), key_real(e.m), key_real(e.hysteresis_v), key_real(e.buffer_delay_s));
+        key = fmt::format(
+            "default probes v1 plane={} step={} t_tuned={} t_max={} pulse={} v_top={} c_px={} e={},{},{},{},"
+            "{},{},{},{},{} gain=",
+            key_plane(I), s, key_real(t_tuned), key_real(in.t_max_s), key_real(in.pulse_width_s), key_real(v_top),
+            key_real(cfg_.core.pixel.c_px_f), key_real(e.v_reset_v), key_real(e.v_mid_v), key_real(e.va_floor_v),
+            key_real(e.vpx_floor_v), key_real(e.c_px_f), key_real(e.c_a_f), key_real(e.m), key_real(e.hysteresis_v),
+            key_real(e.buffer_delay_s));
         for (const auto& [t, g] : in.gain) key += key_real(t) + ":" + key_real(g) + ";";
         if (const auto hit = cache.get(key)) {
             std::istringstream ss(*hit);

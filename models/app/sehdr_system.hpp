@@ -28,8 +28,7 @@ public:
     sc::sensor_chip chip;
     sc::host_tuner host;
 
-    sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg,
-                 const stimuli::StimulusSource& source);
+    sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg, const stimuli::StimulusSource& source);
 
     // Probes from output.probes, or a dark, a mid and a bright pixel of frame 0
     // chosen as the paper's Figs. 2 and 3 show them (docs/models/system.md).

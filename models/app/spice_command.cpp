@@ -50,8 +50,8 @@ WindowRect parse_window(const std::string& s, int array_w, int array_h)
     if (r.x < 0 || r.y < 0 || r.w < 1 || r.h < 1)
         throw config::ConfigError(fmt::format("--window '{}': X and Y must be >= 0, W and H >= 1", s));
     if (r.x + r.w > array_w || r.y + r.h > array_h)
-        throw config::ConfigError(fmt::format("--window '{}' does not fit in the {}x{} array (array.width, array.height)",
-                                              s, array_w, array_h));
+        throw config::ConfigError(fmt::format(
+            "--window '{}' does not fit in the {}x{} array (array.width, array.height)", s, array_w, array_h));
     // ngspice's cost grows with the pixel count (about 1.5 s per pixel and 100 ms frame here).
     if (std::int64_t(r.w) * r.h > 4096)
         throw config::ConfigError(fmt::format("--window '{}': {} pixels; at most 4096 (64x64) are simulated in ngspice",
@@ -108,7 +108,12 @@ public:
     // window pixel, whose buffer transitions are recorded.
     spice_recorder(sc_core::sc_module_name nm, const sc::sensor_chip& chip, double sample_period_s, std::size_t shown,
                    std::size_t n_events)
-        : sc_core::sc_module(nm), rst("rst"), gl_en("gl_en"), events(n_events), chip_(chip), period_(sample_period_s),
+        : sc_core::sc_module(nm),
+          rst("rst"),
+          gl_en("gl_en"),
+          events(n_events),
+          chip_(chip),
+          period_(sample_period_s),
           shown_(shown)
     {
         SC_METHOD(on_rst);
@@ -216,8 +221,7 @@ ModelResult simulate_model(const FullConfig& cfg, const stimuli::StimulusSource&
     };
     const double limit_s = (frames + 2) * 4.2 + 1.0;  // frame period is at most 4.2 s
     sc_core::sc_start(sc_core::sc_time(limit_s, sc_core::SC_SEC));
-    if (done < frames)
-        throw std::runtime_error(fmt::format("the model integrated {} of {} frames", done, frames));
+    if (done < frames) throw std::runtime_error(fmt::format("the model integrated {} of {} frames", done, frames));
     if (m.va.empty()) throw std::runtime_error("the model kept no Va plane");
     m.rst = rec.rst_edges;
     m.gl = rec.gl_edges;
@@ -355,7 +359,8 @@ int run_spice_command(const SpiceArgs& args)
             throw config::ConfigError(fmt::format("--frames {}: 1 to 100 frames", args.frames));
         if (!(args.max_step_s >= 0) || !std::isfinite(args.max_step_s))
             throw config::ConfigError(fmt::format("--max-step {}: must be >= 0 s (0 = automatic)", args.max_step_s));
-        if (!(args.timeout_s > 0)) throw config::ConfigError(fmt::format("--timeout {}: must be > 0 s", args.timeout_s));
+        if (!(args.timeout_s > 0))
+            throw config::ConfigError(fmt::format("--timeout {}: must be > 0 s", args.timeout_s));
         if (!args.cells.empty() && !std::ifstream(args.cells))
             throw config::ConfigError(fmt::format("--cells {}: cannot read the cell library", args.cells));
         // What the netlist does not represent is refused rather than silently dropped.
@@ -372,7 +377,8 @@ int run_spice_command(const SpiceArgs& args)
             notes.push_back("noise.enabled: temporal noise (photon_shot, va_shot, reset_ktc, pulse_ktc, read_sigma) "
                             "switched off in both simulations; dark currents kept");
         }
-        if (cfg.scene.sequence.frame_period_s == 0) cfg.scene.sequence.frame_period_s = cfg.core.sequencer.frame_period_s;
+        if (cfg.scene.sequence.frame_period_s == 0)
+            cfg.scene.sequence.frame_period_s = cfg.core.sequencer.frame_period_s;
         full = stimuli::make_stimulus(cfg.scene, cfg.core.array.width, cfg.core.array.height);
         win_src = std::make_unique<WindowSource>(*full, win);
         // The netlist's sources are DC: the window's light must not change over the simulated frames.
@@ -383,11 +389,13 @@ int run_spice_command(const SpiceArgs& args)
             if (fk.gain.size() != 1 || fk.gain[0].gain != 1.0)
                 throw config::ConfigError(fmt::format(
                     "frame {}: the illumination varies within the frame (sequence flicker): the netlist has DC "
-                    "photocurrents", k));
+                    "photocurrents",
+                    k));
             if (cv::norm(fk.photocurrent_a, f0.photocurrent_a, cv::NORM_INF) != 0)
                 throw config::ConfigError(fmt::format(
                     "frame {}: the window's photocurrents differ from frame 0 (scene sequence): choose --frames "
-                    "before the change", k));
+                    "before the change",
+                    k));
         }
         wcfg = cfg;
         wcfg.core.array.width = win.w;
@@ -434,8 +442,8 @@ int run_spice_command(const SpiceArgs& args)
         sw.gl_en = m.gl;
         sw.t_stop_s = m.t_stop_s;
         sw.frame_ends_s = m.frame_ends_s;
-        const double pulse_s = wcfg.core.sequencer.t_adj_s == 0 ? wcfg.core.sequencer.t_max_s
-                                                                 : wcfg.core.switches.pulse_width_s;
+        const double pulse_s =
+            wcfg.core.sequencer.t_adj_s == 0 ? wcfg.core.sequencer.t_max_s : wcfg.core.switches.pulse_width_s;
         double c_a_max = 0;
         cv::minMaxLoc(m.c_a, nullptr, &c_a_max);
         nlohmann::json sw_json;
@@ -467,19 +475,22 @@ int run_spice_command(const SpiceArgs& args)
                        {"slowest_mode_tau_s", tau_slow},
                        {"residual_after_pulse", std::exp(-pulse_s / tau_slow)}};
             if (!rc_model)
-                sw_json["note"] = "ideal switches stand in as R_on = the largest of 100 Ohm and min(10 kOhm, 1 uV / brightest "
-                                  "I_a, value whose slowest mode decays by e^-40 within the pulse)";
+                sw_json["note"] =
+                    "ideal switches stand in as R_on = the largest of 100 Ohm and min(10 kOhm, 1 uV / brightest "
+                    "I_a, value whose slowest mode decays by e^-40 within the pulse)";
         }
 
         SpiceNumerics num;
         const double t_adj = wcfg.core.sequencer.t_adj_s, t_max = wcfg.core.sequencer.t_max_s;
         const bool pulses = t_adj > 0 && t_adj < t_max;
-        num.max_step_s = args.max_step_s > 0 ? args.max_step_s
-                                             : std::min(t_max / 1000.0, pulses ? wcfg.core.switches.pulse_width_s / 2 : INFINITY);
+        num.max_step_s = args.max_step_s > 0
+                             ? args.max_step_s
+                             : std::min(t_max / 1000.0, pulses ? wcfg.core.switches.pulse_width_s / 2 : INFINITY);
         // ngspice's interpolated output drops grid points when one step spans several of them
         // (ngspice 39): the output grid is at least twice the maximum step.
         num.out_step_s = std::max(m.t_stop_s / (double(kOutPointsPerFrame) * args.frames), 2.0 * num.max_step_s);
-        num.edge_s = std::min(num.edge_s, 0.01 * std::min(wcfg.core.switches.pulse_width_s, wcfg.core.sequencer.t_reset_s));
+        num.edge_s =
+            std::min(num.edge_s, 0.01 * std::min(wcfg.core.switches.pulse_width_s, wcfg.core.sequencer.t_reset_s));
 
         const std::string cells_name = "sehdr_cells.lib";
         {
@@ -487,8 +498,7 @@ int run_spice_command(const SpiceArgs& args)
             f << cell_library(num);
             if (!f) throw std::runtime_error("cannot write sehdr_cells.lib");
         }
-        const std::string include =
-            args.cells.empty() ? cells_name : std::filesystem::absolute(args.cells).string();
+        const std::string include = args.cells.empty() ? cells_name : std::filesystem::absolute(args.cells).string();
         {
             std::ofstream f(out->path("array.cir"));
             f << array_netlist(sw, num, include, kRawName);
@@ -498,19 +508,21 @@ int run_spice_command(const SpiceArgs& args)
         write_final_csv(out->path("model_final.csv"), m.vpx, m.va, m.tint);
 
         if (!args.quiet)
-            std::cerr << fmt::format("sehdr spice: model {:.3f} s; ngspice on {} ({:.4g} s simulated) ...\n",
-                                     m.wall_s, what, m.t_stop_s);
-        const NgspiceRun sp = run_ngspice(out->path("array.cir").parent_path(), "array.cir", kRawName, args.timeout_s, what);
+            std::cerr << fmt::format("sehdr spice: model {:.3f} s; ngspice on {} ({:.4g} s simulated) ...\n", m.wall_s,
+                                     what, m.t_stop_s);
+        const NgspiceRun sp =
+            run_ngspice(out->path("array.cir").parent_path(), "array.cir", kRawName, args.timeout_s, what);
         const RawData& raw = sp.raw;
         if (raw.points() == 0) throw std::runtime_error("ngspice wrote no points");
         const auto& time = raw.at("time");
         if (std::fabs(time.back() - m.t_stop_s) > 1e-9 * m.t_stop_s + 1e-12)
-            throw std::runtime_error(fmt::format("ngspice on {} stopped at t = {} s, before the end of integration {} s",
-                                                 what, time.back(), m.t_stop_s));
+            throw std::runtime_error(
+                fmt::format("ngspice on {} stopped at t = {} s, before the end of integration {} s", what, time.back(),
+                            m.t_stop_s));
         const double expect_points = std::floor(m.t_stop_s / num.out_step_s * (1 + 1e-12)) + 1;
         if (std::fabs(double(raw.points()) - expect_points) > 1.5)
-            throw std::runtime_error(fmt::format("ngspice wrote {} output points, expected {} (interpolated output grid)",
-                                                 raw.points(), expect_points));
+            throw std::runtime_error(fmt::format(
+                "ngspice wrote {} output points, expected {} (interpolated output grid)", raw.points(), expect_points));
         cv::Mat_<double> s_vpx(win.h, win.w), s_va(win.h, win.w), s_tint(win.h, win.w);
         for (int y = 0; y < win.h; ++y)
             for (int x = 0; x < win.w; ++x) {
@@ -559,8 +571,7 @@ int run_spice_command(const SpiceArgs& args)
             std::vector<double> jumps_s, kinks_s;
             // Rising edges: every Va jumps (to the mean, to Vrst); GL_EN falling edges: slews change.
             for (const auto* line : {&m.gl, &m.rst})
-                for (const auto& e : line->edges)
-                    (e.second ? jumps_s : kinks_s).push_back(double(e.first) * 1e-12);
+                for (const auto& e : line->edges) (e.second ? jumps_s : kinks_s).push_back(double(e.first) * 1e-12);
             std::ofstream f(out->path("buffer_events.csv"));
             f << "x,y,k,on_after,model_t_s,spice_t_s\n";
             std::int64_t n_model = 0, n_spice = 0, mismatched = 0, paired = 0, ties_model = 0, ties_spice = 0;
@@ -573,9 +584,9 @@ int run_spice_command(const SpiceArgs& args)
                     const auto& me = m.events[std::size_t(y) * std::size_t(win.w) + std::size_t(x)];
                     std::vector<bool> on_after;
                     const double h2 = 0.5 * sw.hysteresis_v;
-                    const auto st = spice_transitions(time, raw.at(en_node(x, y)), raw.at(va_node(x, y)),
-                                                      m.vth(y, x) - h2, m.vth(y, x) + h2, jumps_s, kinks_s, num.edge_s,
-                                                      on_after);
+                    const auto st =
+                        spice_transitions(time, raw.at(en_node(x, y)), raw.at(va_node(x, y)), m.vth(y, x) - h2,
+                                          m.vth(y, x) + h2, jumps_s, kinks_s, num.edge_s, on_after);
                     // Model transitions at t_stop belong to the end of integration, not to a crossing.
                     std::vector<BufferEvent> mv;
                     for (const auto& e : me)
@@ -632,8 +643,8 @@ int run_spice_command(const SpiceArgs& args)
                         sum_dt2 += e * e;
                         if (e >= max_dt) {
                             max_dt = e;
-                            worst = {{"x", x}, {"y", y}, {"k", k}, {"on_after", mv[k].on}, {"model_s", tm},
-                                     {"spice_s", ts}};
+                            worst = {{"x", x},        {"y", y},       {"k", k}, {"on_after", mv[k].on},
+                                     {"model_s", tm}, {"spice_s", ts}};
                         }
                     }
                 }
@@ -669,11 +680,11 @@ int run_spice_command(const SpiceArgs& args)
         j["rms_dvpx_v"] = dvpx.rms;
         j["rms_dva_v"] = dva.rms;
         j["max_abs_dt_int_s"] = dt.max_abs;
-        j["worst_vpx_pixel"] = {{"x", dvpx.x}, {"y", dvpx.y}, {"spice_v", s_vpx(dvpx.y, dvpx.x)},
-                                {"model_v", m.vpx(dvpx.y, dvpx.x)}};
+        j["worst_vpx_pixel"] = {
+            {"x", dvpx.x}, {"y", dvpx.y}, {"spice_v", s_vpx(dvpx.y, dvpx.x)}, {"model_v", m.vpx(dvpx.y, dvpx.x)}};
         j["buffer_events"] = ev_json;
-        j["worst_t_int_pixel"] = {{"x", dt.x}, {"y", dt.y}, {"spice_s", s_tint(dt.y, dt.x)},
-                                  {"model_s", m.tint(dt.y, dt.x)}};
+        j["worst_t_int_pixel"] = {
+            {"x", dt.x}, {"y", dt.y}, {"spice_s", s_tint(dt.y, dt.x)}, {"model_s", m.tint(dt.y, dt.x)}};
         j["ngspice_wall_s"] = sp.wall_s;
         j["model_wall_s"] = m.wall_s;
         j["wall_ratio_ngspice_over_model"] = sp.wall_s / m.wall_s;
@@ -710,9 +721,10 @@ int run_spice_command(const SpiceArgs& args)
             {"comparator_ramp", a_max > 0 ? b_max * std::sqrt(2.0 * num.comparator_v * num.min_lag_s / a_max) : 0.0},
             {"brightest_slew_v_per_s", b_max}};
         nlohmann::json budget_notes = {
-            {"rail_clamp", "a clipped node sits at most rail_clamp_v above its rail (photocurrent falling linearly to 0 "
-                           "over it) and enters the next capacitance-weighted mean with that residual; only nodes "
-                           "that reach a rail"},
+            {"rail_clamp",
+             "a clipped node sits at most rail_clamp_v above its rail (photocurrent falling linearly to 0 "
+             "over it) and enters the next capacitance-weighted mean with that residual; only nodes "
+             "that reach a rail"},
             {"edge_ramps", "control edges are ramps of control_edge_s centred on the sequencer's edges: b * edge / 2"},
             {"buffer_lag_beyond_delay", "the buffer's state lag (buffer_lag_s) beyond buffers.delay: b * lag"},
             {"comparator_ramp", "the latch's set/reset rate rises over comparator_smoothing_v beyond a threshold: it "

@@ -12,10 +12,10 @@ struct SpiceArgs {
     std::vector<std::string> sets;  // KEY=VALUE overrides, in order
     std::string window;             // "X,Y,W,H" in pixels of the configured array
     std::string out_dir;
-    int frames = 1;                 // frames simulated by both
-    std::string cells;              // cell library to include instead of the behavioural one
-    double max_step_s = 0;          // 0 = automatic (docs/models/spice.md)
-    double timeout_s = 3600;        // ngspice wall-clock limit
+    int frames = 1;           // frames simulated by both
+    std::string cells;        // cell library to include instead of the behavioural one
+    double max_step_s = 0;    // 0 = automatic (docs/models/spice.md)
+    double timeout_s = 3600;  // ngspice wall-clock limit
     bool quiet = false;
 };
 

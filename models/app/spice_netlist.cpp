@@ -121,14 +121,15 @@ std::string array_netlist(const SpiceWindow& w, const SpiceNumerics& n, const st
                           const std::string& raw_name)
 {
     std::ostringstream o;
-    o << fmt::format("* sehdr spice: {}x{} window at ({}, {}) of the configured array, as an isolated array\n",
-                     w.width, w.height, w.x0, w.y0);
+    o << fmt::format("* sehdr spice: {}x{} window at ({}, {}) of the configured array, as an isolated array\n", w.width,
+                     w.height, w.x0, w.y0);
     o << fmt::format(".include \"{}\"\n", include_path);
     o << "* control lines from the sequencer's timeline (PWL corners are breakpoints)\n";
     o << "Vrst rst 0 " << pwl_source(w.rst, n.edge_s, w.t_stop_s) << "\n";
     o << "Vgl gl 0 " << pwl_source(w.gl_en, n.edge_s, w.t_stop_s) << "\n";
     o << fmt::format("* breakpoints only (0 V): {} steps inside every GL_EN pulse, so that ngspice resolves the\n"
-                     "* redistribution transients there\n", n.pulse_breakpoints);
+                     "* redistribution transients there\n",
+                     n.pulse_breakpoints);
     o << "Vbrk brk 0 " << breakpoint_source(w.gl_en, n.pulse_breakpoints, n.edge_s, w.t_stop_s) << "\n";
     const double tau = std::max(w.delay_s, n.min_lag_s);  // state lag plus output lag
     o << "* pixels\n";
@@ -157,8 +158,8 @@ std::string array_netlist(const SpiceWindow& w, const SpiceNumerics& n, const st
     o << "* RST is high at t = 0: every node starts at Vrst, every buffer on\n";
     for (int y = 0; y < w.height; ++y)
         for (int x = 0; x < w.width; ++x)
-            o << fmt::format(".ic v({})={} v({})={} v({})=1 v(Xp_{}_{}.st)=1 v({})=0\n", va_node(x, y), num(w.v_reset_v),
-                             vpx_node(x, y), num(w.v_reset_v), en_node(x, y), x, y, ton_node(x, y));
+            o << fmt::format(".ic v({})={} v({})={} v({})=1 v(Xp_{}_{}.st)=1 v({})=0\n", va_node(x, y),
+                             num(w.v_reset_v), vpx_node(x, y), num(w.v_reset_v), en_node(x, y), x, y, ton_node(x, y));
     o << fmt::format(".options method=gear maxord=2 reltol={:g} abstol={:g} vntol={:g} chgtol={:g} interp\n", n.reltol,
                      n.abstol_a, n.vntol_v, n.chgtol_c);
     o << "* saved vectors (interpolated on the output grid; the last point is t_stop)\n";

@@ -26,20 +26,20 @@ struct ControlEdges {
 
 // Numerical choices of the behavioural cells and of the transient analysis.
 struct SpiceNumerics {
-    double edge_s = 1e-9;          // rise/fall time of the PWL control edges, centred on each edge
-    double clamp_v = 1e-4;         // photocurrents fall linearly to 0 over the last clamp_v above a rail
-    double comparator_v = 5e-5;    // tanh smoothing of the buffer's comparator (V)
-    double min_lag_s = 1e-10;      // buffer output lag when buffers.delay = 0 (s)
-    double g_reset_s = 1e-3;       // reset device conductance while RST is high (S)
+    double edge_s = 1e-9;        // rise/fall time of the PWL control edges, centred on each edge
+    double clamp_v = 1e-4;       // photocurrents fall linearly to 0 over the last clamp_v above a rail
+    double comparator_v = 5e-5;  // tanh smoothing of the buffer's comparator (V)
+    double min_lag_s = 1e-10;    // buffer output lag when buffers.delay = 0 (s)
+    double g_reset_s = 1e-3;     // reset device conductance while RST is high (S)
     double reltol = 1e-5, abstol_a = 1e-17, vntol_v = 1e-8, chgtol_c = 1e-21;
-    double max_step_s = 0;         // 0: chosen by the caller
-    int pulse_breakpoints = 50;    // breakpoints per GL_EN pulse (pulse/N apart): see breakpoint_source
-    double out_step_s = 0;         // output grid (interpolated raw file)
+    double max_step_s = 0;       // 0: chosen by the caller
+    int pulse_breakpoints = 50;  // breakpoints per GL_EN pulse (pulse/N apart): see breakpoint_source
+    double out_step_s = 0;       // output grid (interpolated raw file)
 };
 
 struct SpiceWindow {
     int width = 0, height = 0;
-    int x0 = 0, y0 = 0;            // position in the configured array (for titles and messages)
+    int x0 = 0, y0 = 0;  // position in the configured array (for titles and messages)
     // Per pixel, rows = height (gain 1, the frame's own values).
     cv::Mat_<double> i_px_a, i_a_a, c_a_f, vth_v;
     double c_px_f = 0;
@@ -50,7 +50,7 @@ struct SpiceWindow {
     cv::Mat_<double> r_right_ohm, r_down_ohm;
     std::optional<double> r_off_ohm;  // open switch; empty = no conduction
     ControlEdges rst, gl_en;
-    double t_stop_s = 0;           // end of the last simulated integration
+    double t_stop_s = 0;               // end of the last simulated integration
     std::vector<double> frame_ends_s;  // end of each simulated integration
 };
 

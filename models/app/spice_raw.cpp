@@ -35,16 +35,20 @@ RawData read_raw_file(const std::filesystem::path& file)
     const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const auto bin = data.find("Binary:\n");
     if (bin == std::string::npos)
-        throw std::runtime_error(fmt::format("{}: not a binary ngspice raw file (no 'Binary:' section)", file.string()));
+        throw std::runtime_error(
+            fmt::format("{}: not a binary ngspice raw file (no 'Binary:' section)", file.string()));
     std::istringstream hdr(data.substr(0, bin));
     std::string line;
     long nvars = -1, npoints = -1;
     bool complex = false;
     RawData r;
     while (std::getline(hdr, line)) {
-        if (line.rfind("Flags:", 0) == 0) complex = line.find("complex") != std::string::npos;
-        else if (line.rfind("No. Variables:", 0) == 0) nvars = std::stol(line.substr(14));
-        else if (line.rfind("No. Points:", 0) == 0) npoints = std::stol(line.substr(11));
+        if (line.rfind("Flags:", 0) == 0)
+            complex = line.find("complex") != std::string::npos;
+        else if (line.rfind("No. Variables:", 0) == 0)
+            nvars = std::stol(line.substr(14));
+        else if (line.rfind("No. Points:", 0) == 0)
+            npoints = std::stol(line.substr(11));
         else if (line.rfind("Variables:", 0) == 0) {
             for (long i = 0; i < nvars && std::getline(hdr, line); ++i) {
                 std::istringstream v(line);
@@ -61,8 +65,8 @@ RawData read_raw_file(const std::filesystem::path& file)
         throw std::runtime_error(fmt::format("{}: malformed header", file.string()));
     const std::size_t need = std::size_t(nvars) * std::size_t(npoints) * sizeof(double);
     if (data.size() - (bin + 8) < need)
-        throw std::runtime_error(fmt::format("{}: truncated ({} of {} data bytes)", file.string(),
-                                             data.size() - (bin + 8), need));
+        throw std::runtime_error(
+            fmt::format("{}: truncated ({} of {} data bytes)", file.string(), data.size() - (bin + 8), need));
     r.columns.assign(std::size_t(nvars), std::vector<double>(std::size_t(npoints)));
     const char* p = data.data() + bin + 8;
     for (long k = 0; k < npoints; ++k)

@@ -9,7 +9,7 @@
 namespace sehdr::app {
 
 struct RawData {
-    std::vector<std::string> names;       // as in the file, e.g. "time", "v(va_0_0)"
+    std::vector<std::string> names;            // as in the file, e.g. "time", "v(va_0_0)"
     std::vector<std::vector<double>> columns;  // one per name, all the same length
     std::map<std::string, std::size_t> index;  // lower-case name -> column
 

@@ -85,9 +85,11 @@ NgspiceRun run_ngspice(const std::filesystem::path& dir, const std::string& netl
         throw std::runtime_error(fmt::format("ngspice on {} timed out after {:.0f} s (--timeout)", what, timeout_s));
     const std::string conv = convergence_failure(log);
     if (!conv.empty())
-        throw std::runtime_error(fmt::format("ngspice failed to converge on {}: {}; ngspice: {}", what, conv, log_tail(log, 3)));
+        throw std::runtime_error(
+            fmt::format("ngspice failed to converge on {}: {}; ngspice: {}", what, conv, log_tail(log, 3)));
     if (!r.ok())
-        throw std::runtime_error(fmt::format("ngspice on {} failed: {}; ngspice: {}", what, r.describe(), log_tail(log, 3)));
+        throw std::runtime_error(
+            fmt::format("ngspice on {} failed: {}; ngspice: {}", what, r.describe(), log_tail(log, 3)));
     NgspiceRun out;
     out.wall_s = r.wall_s;
     out.cpu_s = cpu_s;

@@ -4,12 +4,12 @@
 
 #include <cerrno>
 #include <cstdint>
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <cstring>
+#include <fcntl.h>
 #include <fstream>
 #include <link.h>
 #include <memory>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;

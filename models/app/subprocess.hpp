@@ -16,23 +16,23 @@
 namespace sehdr::app {
 
 struct SpawnOptions {
-    std::optional<std::filesystem::path> stdout_file;  // truncated; default: inherit
-    std::optional<std::filesystem::path> stderr_file;  // may equal stdout_file (then shared)
-    bool stdin_null = true;                            // children never read the user's terminal
-    std::optional<std::filesystem::path> cwd;          // working directory of the child
+    std::optional<std::filesystem::path> stdout_file;      // truncated; default: inherit
+    std::optional<std::filesystem::path> stderr_file;      // may equal stdout_file (then shared)
+    bool stdin_null = true;                                // children never read the user's terminal
+    std::optional<std::filesystem::path> cwd;              // working directory of the child
     std::optional<std::chrono::duration<double>> timeout;  // then SIGTERM, 2 s later SIGKILL
-    std::vector<std::string> extra_env;                // "NAME=VALUE" added to the environment
-    const std::atomic<bool>* cancel = nullptr;         // when it turns true: SIGTERM, 2 s later SIGKILL
+    std::vector<std::string> extra_env;                    // "NAME=VALUE" added to the environment
+    const std::atomic<bool>* cancel = nullptr;             // when it turns true: SIGTERM, 2 s later SIGKILL
 };
 
 struct SpawnResult {
-    bool started = false;     // false: the program could not be started (see error)
+    bool started = false;  // false: the program could not be started (see error)
     bool timed_out = false;
-    bool cancelled = false;   // stopped because SpawnOptions::cancel turned true
-    int exit_code = -1;       // valid when exited
-    int signal = 0;           // non-zero when the child died of a signal
+    bool cancelled = false;  // stopped because SpawnOptions::cancel turned true
+    int exit_code = -1;      // valid when exited
+    int signal = 0;          // non-zero when the child died of a signal
     double wall_s = 0.0;
-    std::string error;        // why it did not start, or a one-line description of the failure
+    std::string error;  // why it did not start, or a one-line description of the failure
 
     bool ok() const { return started && !timed_out && signal == 0 && exit_code == 0; }
     std::string describe() const;  // "exit code 3", "killed by signal 9 (SIGKILL)", "timed out after 5 s"

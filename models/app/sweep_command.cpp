@@ -38,7 +38,8 @@ void claim_dir(const fs::path& dir, const SweepSpec& spec)
 {
     std::error_code ec;
     if (fs::exists(dir, ec)) {
-        if (!fs::is_directory(dir, ec)) throw ConfigError(fmt::format("--out {}: exists and is not a directory", dir.string()));
+        if (!fs::is_directory(dir, ec))
+            throw ConfigError(fmt::format("--out {}: exists and is not a directory", dir.string()));
         if (!fs::is_empty(dir, ec)) {
             const fs::path sj = dir / "sweep.json";
             if (!fs::exists(sj))
@@ -50,7 +51,8 @@ void claim_dir(const fs::path& dir, const SweepSpec& spec)
                 std::ifstream in(sj);
                 identity = nlohmann::json::parse(in).at("spec_identity").get<std::string>();
             } catch (const std::exception&) {
-                throw ConfigError(fmt::format("--out {}: sweep.json is unreadable; choose a new directory", dir.string()));
+                throw ConfigError(
+                    fmt::format("--out {}: sweep.json is unreadable; choose a new directory", dir.string()));
             }
             if (identity != spec.identity)
                 throw ConfigError(fmt::format(
@@ -73,7 +75,8 @@ nlohmann::json sweep_json(const SweepSpec& spec, const SweepArgs& a)
     j["swept_keys"] = spec.swept_keys;
     j["grid_keys"] = spec.grid_keys;
     j["objectives"] = nlohmann::json::array();
-    for (const auto& o : spec.objectives) j["objectives"].push_back({{"metric", o.metric}, {"goal", o.maximize ? "max" : "min"}});
+    for (const auto& o : spec.objectives)
+        j["objectives"].push_back({{"metric", o.metric}, {"goal", o.maximize ? "max" : "min"}});
     j["set"] = spec.set;
     j["points"] = nlohmann::json::array();
     for (const auto& p : spec.points) j["points"].push_back({{"id", p.id}, {"swept", p.swept}});
@@ -137,7 +140,8 @@ int sweep(const SweepArgs& a)
         todo.push_back(p.id);
     }
     if (!a.engine_opts.quiet && already > 0)
-        std::cerr << fmt::format("sehdr sweep: resuming: {} of {} points already finished\n", already, spec.points.size());
+        std::cerr << fmt::format("sehdr sweep: resuming: {} of {} points already finished\n", already,
+                                 spec.points.size());
 
     install_stop_handlers();
     if (!todo.empty()) {

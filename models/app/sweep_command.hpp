@@ -17,9 +17,9 @@ struct SweepArgs {
     std::string engine = "local";
     std::string gather_dir;
     std::string run_point_dir;
-    int threads = 0;               // --run-point: run.threads of the point
+    int threads = 0;  // --run-point: run.threads of the point
     bool dry_run = false;
-    bool retry_failed = false;     // rerun failed points too (finished ok points never rerun)
+    bool retry_failed = false;  // rerun failed points too (finished ok points never rerun)
     bool no_plots = false;
     EngineOptions engine_opts;
 };

@@ -9,8 +9,8 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
-#include <fstream>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -135,8 +135,9 @@ void run_parallel(const fs::path& dir, const std::vector<std::string>& ids, cons
     write_id_list(list, ids, 0, ids.size());
     // -q: GNU parallel quotes every word of the command for the shell it starts
     // (locally or over ssh), so no path is ever interpreted by a shell.
-    std::vector<std::string> argv = {"parallel", "--will-cite", "--halt", "never",
-                                     "--joblog", (dir / "parallel.joblog").string(), "-a", list.string()};
+    std::vector<std::string> argv = {"parallel", "--will-cite", "--halt",
+                                     "never",    "--joblog",    (dir / "parallel.joblog").string(),
+                                     "-a",       list.string()};
     int threads = 0;  // remote hosts: their own core count decides
     if (o.jobs > 0) {
         argv.insert(argv.end(), {"--jobs", std::to_string(o.jobs)});
@@ -144,7 +145,8 @@ void run_parallel(const fs::path& dir, const std::vector<std::string>& ids, cons
     } else if (o.sshlogins.empty())
         threads = 1;  // parallel's default: one job per core
     for (const auto& s : o.sshlogins) argv.insert(argv.end(), {"--sshlogin", s});
-    argv.insert(argv.end(), {"-q", self_executable().string(), "sweep", "--run-point", (dir / "points").string() + "/{}"});
+    argv.insert(argv.end(),
+                {"-q", self_executable().string(), "sweep", "--run-point", (dir / "points").string() + "/{}"});
     if (threads > 0) argv.insert(argv.end(), {"--threads", std::to_string(threads)});
     SpawnOptions opt;
     opt.cancel = &stop_requested();
@@ -152,12 +154,13 @@ void run_parallel(const fs::path& dir, const std::vector<std::string>& ids, cons
         std::cerr << fmt::format("sehdr sweep: {} points handed to GNU parallel{}\n", ids.size(),
                                  o.sshlogins.empty() ? "" : fmt::format(" on {} login(s)", o.sshlogins.size()));
     const auto r = run_process(argv, opt);
-    if (!r.started) throw std::runtime_error("GNU parallel: " + r.describe() + " (install the Debian package parallel)");
+    if (!r.started)
+        throw std::runtime_error("GNU parallel: " + r.describe() + " (install the Debian package parallel)");
     // parallel's exit code counts the failed jobs: those are run-point failures,
     // which every point records itself; gathering reports them.
     if (!o.quiet && !r.ok() && !r.cancelled)
-        std::cerr << "sehdr sweep: GNU parallel ended with " << r.describe() << " (see " << (dir / "parallel.joblog").string()
-                  << ")\n";
+        std::cerr << "sehdr sweep: GNU parallel ended with " << r.describe() << " (see "
+                  << (dir / "parallel.joblog").string() << ")\n";
 }
 
 bool run_slurm(const fs::path& dir, const std::vector<std::string>& ids, const EngineOptions& o)
@@ -171,7 +174,8 @@ bool run_slurm(const fs::path& dir, const std::vector<std::string>& ids, const E
         "# sehdr sweep: one Slurm array task per point; $1 lists the point ids, one a line.\n"
         "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" \"$1\")\n"
         "[ -n \"$id\" ] || { echo \"no point for task $SLURM_ARRAY_TASK_ID in $1\" >&2; exit 1; }\n"
-        "exec " + sh_quote(self_executable().string()) +
+        "exec " +
+        sh_quote(self_executable().string()) +
         " sweep --run-point \"points/$id\" --threads \"${SLURM_CPUS_PER_TASK:-1}\"\n";
     const fs::path script_file = sd / "point.sbatch";
     write_file_atomic(script_file, script);
@@ -184,10 +188,18 @@ bool run_slurm(const fs::path& dir, const std::vector<std::string>& ids, const E
         const std::size_t to = std::min(ids.size(), from + chunk);
         const std::string list_rel = fmt::format("slurm/todo_{}.txt", c);
         write_id_list(dir / list_rel, ids, from, to);
-        std::vector<std::string> argv = {"sbatch", "--parsable", "--job-name", "sehdr-sweep",
-                                         "--chdir", dir.string(), "--output", (sd / "%A_%a.out").string(),
-                                         "--cpus-per-task", "1",
-                                         fmt::format("--array=0-{}{}", to - from - 1, limit > 0 ? fmt::format("%{}", limit) : "")};
+        std::vector<std::string> argv = {
+            "sbatch",
+            "--parsable",
+            "--job-name",
+            "sehdr-sweep",
+            "--chdir",
+            dir.string(),
+            "--output",
+            (sd / "%A_%a.out").string(),
+            "--cpus-per-task",
+            "1",
+            fmt::format("--array=0-{}{}", to - from - 1, limit > 0 ? fmt::format("%{}", limit) : "")};
         if (!o.partition.empty()) argv.insert(argv.end(), {"--partition", o.partition});
         if (!o.account.empty()) argv.insert(argv.end(), {"--account", o.account});
         if (!o.time_limit.empty()) argv.insert(argv.end(), {"--time", o.time_limit});

@@ -11,13 +11,13 @@
 namespace sehdr::app {
 
 struct EngineOptions {
-    int jobs = 0;                         // concurrent points; 0 = all cores (local), parallel's default
-    bool quiet = false;                   // no progress line
-    std::vector<std::string> sshlogins;   // parallel: passed through as --sshlogin
+    int jobs = 0;                                // concurrent points; 0 = all cores (local), parallel's default
+    bool quiet = false;                          // no progress line
+    std::vector<std::string> sshlogins;          // parallel: passed through as --sshlogin
     std::string partition, account, time_limit;  // slurm: passed through when given
-    std::vector<std::string> sbatch_args; // slurm: further sbatch options, as given
-    bool wait = false;                    // slurm: sbatch --wait, then gather
-    bool fresh_processes = false;         // local: exec every point afresh instead of forking a pre-started sehdr
+    std::vector<std::string> sbatch_args;        // slurm: further sbatch options, as given
+    bool wait = false;                           // slurm: sbatch --wait, then gather
+    bool fresh_processes = false;  // local: exec every point afresh instead of forking a pre-started sehdr
 };
 
 // Set by SIGINT/SIGTERM while a sweep runs (install_stop_handlers).

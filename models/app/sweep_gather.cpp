@@ -134,8 +134,7 @@ MetricRow point_metrics(const fs::path& run_out)
             nlohmann::json j = nlohmann::json::parse(sj);
             nlohmann::json results = nlohmann::json::object();
             for (auto it = j.begin(); it != j.end(); ++it)
-                if (it->is_number() && it.key() != "frames")
-                    results[it.key()] = *it;
+                if (it->is_number() && it.key() != "frames") results[it.key()] = *it;
             for (const char* section : {"metrics", "quality", "energy", "pixel_area"})
                 if (j.contains(section) && j[section].is_object()) results[section] = j[section];
             MetricRow extra;

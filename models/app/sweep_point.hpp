@@ -19,8 +19,8 @@ class ForkLauncher;
 
 struct PointStatus {
     bool ok = false;
-    std::string error;   // one line, empty when ok
-    double wall_s = 0;   // the point's `sehdr run` process, start to exit
+    std::string error;  // one line, empty when ok
+    double wall_s = 0;  // the point's `sehdr run` process, start to exit
 };
 
 // Writes DIR/points/<id>/point.json (and base.yaml) for `spec`'s point.
@@ -32,8 +32,8 @@ void write_point_dir(const std::filesystem::path& point_dir, const SweepSpec& sp
 // `threads` > 0 sets run.threads (results do not depend on it) unless the spec sets it.
 // `launcher`: start the run by forking a pre-started `sehdr` (app/fork_server.hpp)
 // instead of a fresh exec; the same process, arguments and results.
-bool run_point(const std::filesystem::path& point_dir, const std::atomic<bool>* cancel = nullptr,
-               int threads = 0, ForkLauncher* launcher = nullptr);
+bool run_point(const std::filesystem::path& point_dir, const std::atomic<bool>* cancel = nullptr, int threads = 0,
+               ForkLauncher* launcher = nullptr);
 
 // status.json of a finished point; nullopt while unfinished.
 std::optional<PointStatus> read_point_status(const std::filesystem::path& point_dir);

@@ -26,8 +26,7 @@ const Assignments& lean_output_defaults()
 {
     // A sweep point writes frames.csv and summary.json only, unless the spec's
     // `set` asks for more (PNGs, plots, a VCD).
-    static const Assignments lean = {
-        {"output.png_every", "0"}, {"output.plots", "false"}, {"output.vcd", ""}};
+    static const Assignments lean = {{"output.png_every", "0"}, {"output.plots", "false"}, {"output.vcd", ""}};
     return lean;
 }
 
@@ -70,8 +69,7 @@ std::optional<std::string> type_error(const Param& p, const std::string& text)
     }
     case Param::Kind::choice: {
         const auto& c = p.choices();
-        if (std::find(c.begin(), c.end(), t) == c.end())
-            return fmt::format("expected one of: {}", p.range_text());
+        if (std::find(c.begin(), c.end(), t) == c.end()) return fmt::format("expected one of: {}", p.range_text());
         return std::nullopt;
     }
     case Param::Kind::text: return std::nullopt;
@@ -155,7 +153,8 @@ void check_integral(Ctx& c, const Param& p, double v, const std::string& where)
 std::vector<std::string> value_list(Ctx& c, const Param& p, const YAML::Node& n, const std::string& where)
 {
     std::vector<std::string> out;
-    if (p.kind() == Param::Kind::node) c.fail(where, p.key() + " takes a YAML structure and cannot be swept; put it in `set` or the base config");
+    if (p.kind() == Param::Kind::node)
+        c.fail(where, p.key() + " takes a YAML structure and cannot be swept; put it in `set` or the base config");
     if (n.IsSequence()) {
         for (std::size_t i = 0; i < n.size(); ++i) {
             const std::string w = fmt::format("{}[{}]", where, i);
@@ -189,12 +188,13 @@ std::vector<std::string> value_list(Ctx& c, const Param& p, const YAML::Node& n,
             }
         } else if (n["num"]) {
             const double num = c.number(n["num"], where + ".num");
-            if (num < 1 || num > 1e6 || num != std::floor(num)) c.fail(where + ".num", "must be a whole number from 1 to 1e6");
+            if (num < 1 || num > 1e6 || num != std::floor(num))
+                c.fail(where + ".num", "must be a whole number from 1 to 1e6");
             if (log && (from <= 0 || to <= 0)) c.fail(where, "a log range needs from > 0 and to > 0");
             for (long i = 0; i < long(num); ++i) {
                 const double f = num == 1 ? 0.0 : double(i) / (num - 1);
-                const double v = log ? std::exp(std::log(from) + f * (std::log(to) - std::log(from)))
-                                     : from + f * (to - from);
+                const double v =
+                    log ? std::exp(std::log(from) + f * (std::log(to) - std::log(from))) : from + f * (to - from);
                 const double vv = (i == long(num) - 1 && num > 1) ? to : v;  // exact end point
                 check_integral(c, p, std::round(vv * 1e9) / 1e9 == std::round(vv) ? std::round(vv) : vv, where);
                 out.push_back(show_number(vv, p));
@@ -391,10 +391,12 @@ SweepSpec parse_sweep_spec(const std::string& text, const fs::path& spec_file)
             const std::string t = trim(c.scalar(r["seed"], "random.seed"));
             char* end = nullptr;
             seed = std::strtoull(t.c_str(), &end, 10);
-            if (t.empty() || t[0] == '-' || end != t.c_str() + t.size()) c.fail("random.seed", "expected a non-negative integer");
+            if (t.empty() || t[0] == '-' || end != t.c_str() + t.size())
+                c.fail("random.seed", "expected a non-negative integer");
         }
         const std::string method = r["method"] ? c.scalar(r["method"], "random.method") : "uniform";
-        if (method != "uniform" && method != "lhs") c.fail("random.method", "expected uniform or lhs (Latin hypercube)");
+        if (method != "uniform" && method != "lhs")
+            c.fail("random.method", "expected uniform or lhs (Latin hypercube)");
         if (!r["keys"].IsMap()) c.fail("random.keys", "expected a map KEY: {from, to[, log]}");
         std::vector<RandomKey> rk;
         Dim d;
@@ -409,7 +411,8 @@ SweepSpec parse_sweep_spec(const std::string& text, const fs::path& spec_file)
             if (!kn.IsMap() || !kn["from"] || !kn["to"]) c.fail(where, "expected {from, to[, log]}");
             for (const auto& f : kn) {
                 const std::string fk = f.first.as<std::string>();
-                if (fk != "from" && fk != "to" && fk != "log") c.fail(where, fmt::format("unknown field '{}' (from, to, log)", fk));
+                if (fk != "from" && fk != "to" && fk != "log")
+                    c.fail(where, fmt::format("unknown field '{}' (from, to, log)", fk));
             }
             RandomKey x{&p, c.number(kn["from"], where + ".from"), c.number(kn["to"], where + ".to"),
                         kn["log"] ? kn["log"].as<bool>(false) : false};
@@ -448,7 +451,8 @@ SweepSpec parse_sweep_spec(const std::string& text, const fs::path& spec_file)
     if (root["objectives"]) {
         const YAML::Node o = root["objectives"];
         if (!o.IsMap() || o.size() != 2)
-            c.fail("objectives", "expected two metrics with their direction, e.g. {corr_last: max, sat_pixels_last: min}");
+            c.fail("objectives",
+                   "expected two metrics with their direction, e.g. {corr_last: max, sat_pixels_last: min}");
         for (const auto& kv : o) {
             const std::string m = kv.first.as<std::string>();
             const std::string dirn = c.scalar(kv.second, "objectives." + m);

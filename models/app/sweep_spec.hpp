@@ -22,27 +22,27 @@ using Assignments = std::vector<std::pair<std::string, std::string>>;  // key, v
 
 struct SweepPoint {
     int index = 0;
-    std::string id;          // zero-padded index: the folder DIR/points/<id>/
-    Assignments swept;       // the point's swept values, in swept-key order
+    std::string id;     // zero-padded index: the folder DIR/points/<id>/
+    Assignments swept;  // the point's swept values, in swept-key order
 };
 
 struct Objective {
-    std::string metric;      // a sweep.csv column, e.g. corr_last
+    std::string metric;  // a sweep.csv column, e.g. corr_last
     bool maximize = true;
 };
 
 struct SweepSpec {
-    std::filesystem::path spec_file;   // absolute
-    std::filesystem::path base;        // absolute run configuration, empty = embedded default
-    std::string base_text;             // its content (copied into every point)
-    Assignments set;                   // spec `set` after the lean-output defaults
+    std::filesystem::path spec_file;      // absolute
+    std::filesystem::path base;           // absolute run configuration, empty = embedded default
+    std::string base_text;                // its content (copied into every point)
+    Assignments set;                      // spec `set` after the lean-output defaults
     std::vector<std::string> swept_keys;  // grid keys, then zip keys, then random keys
     std::vector<std::string> grid_keys;   // for heat maps
     std::vector<SweepPoint> points;
-    std::vector<Objective> objectives; // Pareto plot (exactly two when given)
-    double timeout_s = 0;              // per point; 0 = none
-    nlohmann::json echo;               // the spec as parsed (for sweep.json)
-    std::string identity;              // hex hash of everything that decides the points' results
+    std::vector<Objective> objectives;  // Pareto plot (exactly two when given)
+    double timeout_s = 0;               // per point; 0 = none
+    nlohmann::json echo;                // the spec as parsed (for sweep.json)
+    std::string identity;               // hex hash of everything that decides the points' results
 };
 
 // Parses and validates SPEC.yaml; paths in it are relative to the spec file.

@@ -48,8 +48,7 @@ std::string show_bound(double v)
     return plain;
 }
 
-double parse_real(const std::string& key, const std::string& text, const std::string& origin,
-                  const std::string& unit)
+double parse_real(const std::string& key, const std::string& text, const std::string& origin, const std::string& unit)
 {
     const std::string t = trim(text);
     char* end = nullptr;
@@ -59,14 +58,11 @@ double parse_real(const std::string& key, const std::string& text, const std::st
         throw ConfigError(fmt::format("{}: {}: expected a number{}, got '{}'{}", origin, key,
                                       unit.empty() ? "" : " in " + unit, text,
                                       errno == ERANGE ? " (beyond the range of a double)" : " (not a number)"));
-    if (!std::isfinite(v))
-        throw ConfigError(
-            fmt::format("{}: {}: value must be finite, got '{}'", origin, key, text));
+    if (!std::isfinite(v)) throw ConfigError(fmt::format("{}: {}: value must be finite, got '{}'", origin, key, text));
     return v;
 }
 
-std::int64_t parse_int(const std::string& key, const std::string& text,
-                       const std::string& origin)
+std::int64_t parse_int(const std::string& key, const std::string& text, const std::string& origin)
 {
     const std::string t = trim(text);
     char* end = nullptr;
@@ -85,8 +81,7 @@ std::size_t edit_distance(const std::string& a, const std::string& b)
     for (std::size_t i = 1; i <= a.size(); ++i) {
         cur[0] = i;
         for (std::size_t j = 1; j <= b.size(); ++j)
-            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1,
-                               prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
         std::swap(prev, cur);
     }
     return prev[b.size()];
@@ -158,8 +153,7 @@ void Param::check_range(double v, const std::string& text, const std::string& or
 void Param::set_text(const std::string& text, const std::string& origin)
 {
     if (kind_ == Kind::node)
-        throw ConfigError(fmt::format("{}: {} takes a YAML list or map; give it in the config file",
-                                      origin, key_));
+        throw ConfigError(fmt::format("{}: {} takes a YAML list or map; give it in the config file", origin, key_));
     parse_(text, origin);
     set_ = true;
     if (on_set_) on_set_();
@@ -181,9 +175,9 @@ void Param::set_node(const YAML::Node& node, const std::string& origin)
             if (on_set_) on_set_();
         } catch (const YAML::Exception& e) {
             const auto m = e.mark;
-            throw ConfigError(fmt::format("{}: {}: wrong type inside the value{}: {}", origin, key_,
-                                          m.is_null() ? std::string() : fmt::format(" (line {}, column {})", m.line + 1, m.column + 1),
-                                          e.msg));
+            throw ConfigError(fmt::format(
+                "{}: {}: wrong type inside the value{}: {}", origin, key_,
+                m.is_null() ? std::string() : fmt::format(" (line {}, column {})", m.line + 1, m.column + 1), e.msg));
         }
         set_ = true;
         return;
@@ -191,7 +185,9 @@ void Param::set_node(const YAML::Node& node, const std::string& origin)
     if (!node.IsScalar())
         throw ConfigError(fmt::format("{}: {}: expected a single value{}, got a {}", origin, key_,
                                       unit_.empty() ? "" : " in " + unit_,
-                                      node.IsSequence() ? "list" : node.IsMap() ? "map" : "null"));
+                                      node.IsSequence() ? "list"
+                                      : node.IsMap()    ? "map"
+                                                        : "null"));
     set_text(node.Scalar(), origin);
 }
 
@@ -200,8 +196,7 @@ Registry::~Registry() = default;
 
 Param& Registry::add(std::unique_ptr<Param> p)
 {
-    if (find(p->key()))
-        throw std::logic_error("parameter registered twice: " + p->key());
+    if (find(p->key())) throw std::logic_error("parameter registered twice: " + p->key());
     params_.push_back(std::move(p));
     return *params_.back();
 }
@@ -265,8 +260,8 @@ Param& Registry::add_seed(const std::string& key, std::uint64_t* target, std::ui
         errno = 0;
         const unsigned long long v = std::strtoull(t.c_str(), &end, 10);
         if (t.empty() || t[0] == '-' || end != t.c_str() + t.size() || errno == ERANGE)
-            throw ConfigError(fmt::format("{}: {}: expected a non-negative integer seed, got '{}'",
-                                          origin, raw->key(), text));
+            throw ConfigError(
+                fmt::format("{}: {}: expected a non-negative integer seed, got '{}'", origin, raw->key(), text));
         *target = v;
     };
     p->show_ = [target] { return std::to_string(*target); };
@@ -286,8 +281,7 @@ Param& Registry::add_bool(const std::string& key, bool* target, bool def)
         else if (t == "false" || t == "False" || t == "off" || t == "no" || t == "0")
             *target = false;
         else
-            throw ConfigError(fmt::format("{}: {}: expected true or false, got '{}'", origin,
-                                          raw->key(), text));
+            throw ConfigError(fmt::format("{}: {}: expected true or false, got '{}'", origin, raw->key(), text));
     };
     p->show_ = [target] { return std::string(*target ? "true" : "false"); };
     return add(std::move(p));
@@ -315,8 +309,8 @@ Param& Registry::add_choice(const std::string& key, std::string* target, std::st
         const std::string t = trim(text);
         const auto& c = raw->choices();
         if (std::find(c.begin(), c.end(), t) == c.end())
-            throw ConfigError(fmt::format("{}: {}: unknown value '{}' (expected one of: {})",
-                                          origin, raw->key(), text, raw->range_text()));
+            throw ConfigError(fmt::format("{}: {}: unknown value '{}' (expected one of: {})", origin, raw->key(), text,
+                                          raw->range_text()));
         *target = t;
     };
     p->show_ = [target] { return *target; };
@@ -334,16 +328,15 @@ Param& Registry::add_choice_fn(const std::string& key, std::string def, std::vec
         const std::string t = trim(text);
         const auto& c = raw->choices();
         if (std::find(c.begin(), c.end(), t) == c.end())
-            throw ConfigError(fmt::format("{}: {}: unknown value '{}' (expected one of: {})",
-                                          origin, raw->key(), text, raw->range_text()));
+            throw ConfigError(fmt::format("{}: {}: unknown value '{}' (expected one of: {})", origin, raw->key(), text,
+                                          raw->range_text()));
         store(t);
     };
     p->show_ = std::move(show);
     return add(std::move(p));
 }
 
-Param& Registry::add_node(const std::string& key,
-                          std::function<void(const YAML::Node&, const std::string&)> take,
+Param& Registry::add_node(const std::string& key, std::function<void(const YAML::Node&, const std::string&)> take,
                           std::function<std::string()> show)
 {
     auto p = std::make_unique<Param>(key, Param::Kind::node);
@@ -412,8 +405,7 @@ void Registry::set(const std::string& key, const std::string& value, const std::
 void Registry::set_assignment(const std::string& kv)
 {
     const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-        throw ConfigError(fmt::format("--set '{}': expected KEY=VALUE", kv));
+    if (eq == std::string::npos || eq == 0) throw ConfigError(fmt::format("--set '{}': expected KEY=VALUE", kv));
     set(trim(kv.substr(0, eq)), kv.substr(eq + 1), "--set " + trim(kv.substr(0, eq)));
 }
 
@@ -421,14 +413,12 @@ void Registry::walk(const YAML::Node& node, const std::string& prefix, const std
 {
     std::vector<std::pair<std::string, std::string>> seen;  // key, where
     for (const auto& kv : node) {
-        if (!kv.first.IsScalar())
-            throw ConfigError(fmt::format("{}: keys must be plain names", where(file, kv.first)));
+        if (!kv.first.IsScalar()) throw ConfigError(fmt::format("{}: keys must be plain names", where(file, kv.first)));
         const std::string key = prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar();
         const std::string origin = where(file, kv.first);
         // yaml-cpp keeps the last of two equal keys; a silent override is a mistake.
         for (const auto& [k, at] : seen)
-            if (k == key)
-                throw ConfigError(fmt::format("{}: duplicate key '{}' (first given at {})", origin, key, at));
+            if (k == key) throw ConfigError(fmt::format("{}: duplicate key '{}' (first given at {})", origin, key, at));
         seen.emplace_back(key, origin);
         if (Param* p = find_mut(key)) {
             p->set_node(kv.second, origin);
@@ -436,13 +426,11 @@ void Registry::walk(const YAML::Node& node, const std::string& prefix, const std
         }
         // A section: descend if some registered key lives below it.
         const std::string sect = key + ".";
-        const bool is_section = std::any_of(params_.begin(), params_.end(), [&](const auto& p) {
-            return p->key().compare(0, sect.size(), sect) == 0;
-        });
+        const bool is_section = std::any_of(params_.begin(), params_.end(),
+                                            [&](const auto& p) { return p->key().compare(0, sect.size(), sect) == 0; });
         if (is_section) {
             if (!kv.second.IsMap())
-                throw ConfigError(fmt::format("{}: '{}' is a section: expected a map of keys below it",
-                                              origin, key));
+                throw ConfigError(fmt::format("{}: '{}' is a section: expected a map of keys below it", origin, key));
             walk(kv.second, key, file);
             continue;
         }
@@ -497,8 +485,8 @@ void Registry::load_yaml_text(const std::string& text, const std::string& name)
                     return false;
                 }();
                 if (more)
-                    throw ConfigError(fmt::format("{}:{}: a second YAML document starts here; give one document",
-                                                  name, line_no));
+                    throw ConfigError(
+                        fmt::format("{}:{}: a second YAML document starts here; give one document", name, line_no));
                 break;
             }
             const auto b = line.find_first_not_of(" \t\r");
@@ -511,18 +499,16 @@ void Registry::load_yaml_text(const std::string& text, const std::string& name)
     } catch (const std::bad_alloc&) {
         throw ConfigError(fmt::format("{}: malformed YAML (the parser ran out of memory)", name));
     } catch (const YAML::ParserException& e) {
-        throw ConfigError(fmt::format("{}:{}:{}: malformed YAML: {}", name, e.mark.line + 1,
-                                      e.mark.column + 1, e.msg));
+        throw ConfigError(fmt::format("{}:{}:{}: malformed YAML: {}", name, e.mark.line + 1, e.mark.column + 1, e.msg));
     } catch (const YAML::Exception& e) {
         throw ConfigError(fmt::format("{}: malformed YAML: {}", name, e.msg));
     }
     if (root.IsNull() && !content) return;  // an empty file sets nothing
     if (root.IsNull())
-        throw ConfigError(fmt::format("{}: no settings found: the top level must be a map of sections (array:, pixel:, ...)",
-                                      name));
+        throw ConfigError(
+            fmt::format("{}: no settings found: the top level must be a map of sections (array:, pixel:, ...)", name));
     if (!root.IsMap())
-        throw ConfigError(fmt::format("{}: the top level must be a map of sections (array:, pixel:, ...)",
-                                      name));
+        throw ConfigError(fmt::format("{}: the top level must be a map of sections (array:, pixel:, ...)", name));
     walk(root, "", name);
 }
 
@@ -539,8 +525,8 @@ void Registry::load_yaml_file(const std::string& path)
     while (in.read(buf.data(), std::streamsize(buf.size())) || in.gcount() > 0) {
         text.append(buf.data(), std::size_t(in.gcount()));
         if (text.size() > max_config_bytes)
-            throw ConfigError(fmt::format("{}: config file larger than {} MiB (the limit for a configuration)",
-                                          path, max_config_bytes >> 20));
+            throw ConfigError(fmt::format("{}: config file larger than {} MiB (the limit for a configuration)", path,
+                                          max_config_bytes >> 20));
     }
     if (in.bad()) throw ConfigError(fmt::format("{}: error while reading config file", path));
     if (text.find('\0') != std::string::npos)
@@ -557,8 +543,8 @@ std::string Registry::markdown_table() const
     };
     std::string s = "| key | default | unit | range | description |\n|---|---|---|---|---|\n";
     for (const auto& p : params_)
-        s += fmt::format("| `{}` | `{}` | {} | {} | {} |\n", p->key(), cell(p->default_text()),
-                         cell(p->unit_text()), cell(p->range_text()), cell(p->description()));
+        s += fmt::format("| `{}` | `{}` | {} | {} | {} |\n", p->key(), cell(p->default_text()), cell(p->unit_text()),
+                         cell(p->range_text()), cell(p->description()));
     return s;
 }
 

@@ -98,8 +98,7 @@ public:
     Param& add_seed(const std::string& key, std::uint64_t* target, std::uint64_t def);
     Param& add_bool(const std::string& key, bool* target, bool def);
     Param& add_text(const std::string& key, std::string* target, std::string def);
-    Param& add_choice(const std::string& key, std::string* target, std::string def,
-                      std::vector<std::string> choices);
+    Param& add_choice(const std::string& key, std::string* target, std::string def, std::vector<std::string> choices);
     // A choice stored through `store` and shown by `show` (add_enum's base).
     Param& add_choice_fn(const std::string& key, std::string def, std::vector<std::string> choices,
                          std::function<void(const std::string&)> store, std::function<std::string()> show);
@@ -128,8 +127,7 @@ public:
     }
     // A whole YAML subtree (lists, maps) handed to `take` for its owner to
     // validate; `show` renders the current value for the echo.
-    Param& add_node(const std::string& key,
-                    std::function<void(const YAML::Node&, const std::string& origin)> take,
+    Param& add_node(const std::string& key, std::function<void(const YAML::Node&, const std::string& origin)> take,
                     std::function<std::string()> show);
 
     // `--set KEY=VALUE`.  Unknown keys are refused with the closest known key.

@@ -32,7 +32,6 @@ struct PixelConfig {
     double area_switch_m2 = 2e-12;   // pixel.area.switch (area estimate only)
 };
 
-
 struct BufferConfig {
     double offset_v;      // systematic threshold offset of every buffer (V)
     double hysteresis_v;  // full width (V)
@@ -61,12 +60,12 @@ struct Probe {
 
 struct OutputConfig {
     bool dump_analog;
-    int png_every;          // write frame_NNNN.png for every n-th frame (1 = all, 0 = none)
-    std::string vcd;        // path of the VCD, empty = none
+    int png_every;              // write frame_NNNN.png for every n-th frame (1 = all, 0 = none)
+    std::string vcd;            // path of the VCD, empty = none
     int vcd_samples_per_frame;  // display-rate samples of each probe per frame
-    bool fst = false;       // also convert the VCD to FST (vcd2fst) after the run
-    int vcd_rc_samples = 8; // probe samples inside each finite-RC transient
-    bool plots;             // run scripts/plot_run.py after the run when available
+    bool fst = false;           // also convert the VCD to FST (vcd2fst) after the run
+    int vcd_rc_samples = 8;     // probe samples inside each finite-RC transient
+    bool plots;                 // run scripts/plot_run.py after the run when available
     std::vector<Probe> probes;  // empty = automatic dark, mid and bright pixels
 };
 

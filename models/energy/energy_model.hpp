@@ -12,25 +12,25 @@
 namespace sehdr::energy {
 
 struct Coefficients {
-    double vdd_v = 1.8;                   // energy.vdd: supply of switch gates, buffers, reset
-    double switch_gate_c_f = 1.5e-15;     // energy.switch_gate_c: one GL_EN switch gate + its wire share
-    double buffer_load_c_f = 5.0e-15;     // energy.buffer_load_c: a buffer output node (switch gate + wire)
-    double adc_fom_j = 0.5e-12;           // energy.adc_fom: Walden FoM, J per conversion step
-    double readout_j_per_bit = 30e-12;    // energy.readout_per_bit: chip -> FPGA (LVDS-class pads)
-    double host_link_j_per_bit = 100e-12; // energy.host_link_per_bit: FPGA -> PC (USB-class PHY)
+    double vdd_v = 1.8;                    // energy.vdd: supply of switch gates, buffers, reset
+    double switch_gate_c_f = 1.5e-15;      // energy.switch_gate_c: one GL_EN switch gate + its wire share
+    double buffer_load_c_f = 5.0e-15;      // energy.buffer_load_c: a buffer output node (switch gate + wire)
+    double adc_fom_j = 0.5e-12;            // energy.adc_fom: Walden FoM, J per conversion step
+    double readout_j_per_bit = 30e-12;     // energy.readout_per_bit: chip -> FPGA (LVDS-class pads)
+    double host_link_j_per_bit = 100e-12;  // energy.host_link_per_bit: FPGA -> PC (USB-class PHY)
 };
 
 // What one frame did (filled by the simulation).
 struct FrameActivity {
     int width = 0, height = 0, adc_bits = 8;
-    std::int64_t pulses = 0;           // GL_EN pulses
-    double sharing_loss_j = 0;         // Σ over pulses of the switch dissipation (charge sharing)
-    std::int64_t buffer_toggles = 0;   // buffer output transitions
-    double reset_charge_c = 0;         // Σ C·(Vrst − V_end) over both nodes of every pixel (C)
+    std::int64_t pulses = 0;          // GL_EN pulses
+    double sharing_loss_j = 0;        // Σ over pulses of the switch dissipation (charge sharing)
+    std::int64_t buffer_toggles = 0;  // buffer output transitions
+    double reset_charge_c = 0;        // Σ C·(Vrst − V_end) over both nodes of every pixel (C)
     double v_reset_v = 1.5;
-    std::int64_t conversions = 0;      // ADC samples
-    std::int64_t readout_bytes = 0;    // chip -> FPGA
-    std::int64_t host_bytes = 0;       // FPGA -> PC (frame payload)
+    std::int64_t conversions = 0;    // ADC samples
+    std::int64_t readout_bytes = 0;  // chip -> FPGA
+    std::int64_t host_bytes = 0;     // FPGA -> PC (frame payload)
 };
 
 struct Breakdown {

@@ -19,8 +19,8 @@ namespace {
 // One row: the same arithmetic as convert_one, in loops the compiler
 // vectorises (built for AVX2 and the baseline; no contraction, same codes).
 template <class Code>
-__attribute__((target_clones("avx2", "default"))) void convert_row(const double* in, Code* out, int n,
-                                                                     double v_dark, double lsb, double top)
+__attribute__((target_clones("avx2", "default"))) void convert_row(const double* in, Code* out, int n, double v_dark,
+                                                                   double lsb, double top)
 {
     for (int x = 0; x < n; ++x) {
         const double c = std::floor((v_dark - in[x]) / lsb + 0.5);

@@ -20,28 +20,27 @@ namespace sehdr::kernels {
 // One stretch of time with constant control state and gain.
 struct Segment {
     enum class Kind : std::uint8_t {
-        separate,  // GL_EN low: each Va follows its own slew gain*a_i
-        common,    // GL_EN high, ideal switches: every Va is one node at v0_common, slew_common
-        transient, // finite-RC pulse, while its modes decay: Va goes from its value at t0 to
-                   // the switch model's result at t1 (PassSpec::va_end); the buffer follows
-                   // the straight line between the two (step_transient)
-        settled,   // finite-RC pulse once every mode is below 1e-12 V: each Va keeps its own
-                   // offset (the quasi-static pattern) and slews at slew_common
+        separate,   // GL_EN low: each Va follows its own slew gain*a_i
+        common,     // GL_EN high, ideal switches: every Va is one node at v0_common, slew_common
+        transient,  // finite-RC pulse, while its modes decay: Va goes from its value at t0 to
+                    // the switch model's result at t1 (PassSpec::va_end); the buffer follows
+                    // the straight line between the two (step_transient)
+        settled,    // finite-RC pulse once every mode is below 1e-12 V: each Va keeps its own
+                    // offset (the quasi-static pattern) and slews at slew_common
     };
     Kind kind = Kind::separate;
-    double t0_s = 0, t1_s = 0;     // times from the start of integration
-    double gain = 1.0;             // photocurrent multiplier (in-frame illumination)
-    double v0_common_v = 0;        // common: node voltage at t0
+    double t0_s = 0, t1_s = 0;       // times from the start of integration
+    double gain = 1.0;               // photocurrent multiplier (in-frame illumination)
+    double v0_common_v = 0;          // common: node voltage at t0
     double slew_common_v_per_s = 0;  // common, settled: gain * sum(C_a,i a_i) / sum(C_a,i)
-    bool jump = false;             // common: Va jumps to v0_common at t0 (a rising edge)
+    bool jump = false;               // common: Va jumps to v0_common at t0 (a rising edge)
 };
 
 // One pixel over a finite-RC transient of length dt_s: the buffer input is taken
 // as the straight line from v0 to v1 (the Va at the two ends, exact from the
 // switch model); the hysteresis generalisation of the single-threshold case.
 // The true on-time lies in [0, window] too, so the error is at most the window.
-inline SegmentStep step_transient(bool on, double v0, double v1, double dt_s, double window_s,
-                                  const Thresholds& th)
+inline SegmentStep step_transient(bool on, double v0, double v1, double dt_s, double window_s, const Thresholds& th)
 {
     const double win = std::max(window_s, 0.0);
     SegmentStep r{0.0, on, v1};
@@ -63,9 +62,9 @@ inline SegmentStep step_transient(bool on, double v0, double v1, double dt_s, do
 
 // State of one Va node (and its buffer) between segments.
 struct NodeState {
-    double v;       // Va (V)
-    bool on;        // buffer output (comparator, before delay)
-    double q = 0;   // gain-weighted on-time (s): Vpx drop = I_px * q / C_px
+    double v;         // Va (V)
+    bool on;          // buffer output (comparator, before delay)
+    double q = 0;     // gain-weighted on-time (s): Vpx drop = I_px * q / C_px
     double tint = 0;  // real on-time (s)
 };
 
@@ -90,8 +89,8 @@ struct Advanced {
 // Advances `n` over `s`.  `a`: the node's own slew at gain 1 (V/s); `th`: its
 // buffer thresholds; `v1_transient`: the node's Va at the end of a transient
 // segment (the switch model's exact value; unused, may be null, otherwise).
-inline Advanced advance(NodeState& n, const Segment& s, double a, const Thresholds& th,
-                        const AdvanceContext& c, const double* v1_transient)
+inline Advanced advance(NodeState& n, const Segment& s, double a, const Thresholds& th, const AdvanceContext& c,
+                        const double* v1_transient)
 {
     const double dt = s.t1_s - s.t0_s;
     const double win = std::clamp(c.window_end_s - s.t0_s, 0.0, dt);

@@ -11,8 +11,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Gain pieces covering [t0, t1): (duration, gain).
-std::vector<std::pair<double, double>> pieces(const std::vector<std::pair<double, double>>& gain,
-                                              double t0, double t1)
+std::vector<std::pair<double, double>> pieces(const std::vector<std::pair<double, double>>& gain, double t0, double t1)
 {
     std::vector<std::pair<double, double>> out;
     for (std::size_t j = 0; j < gain.size(); ++j) {
@@ -30,8 +29,7 @@ struct Ramp {
 
 // A node starting at v0 discharging at slew*g over the pieces, clipped at
 // floor; the buffer (on at the start iff v0 > vth) counts until v < vth.
-Ramp ramp(double v0, double slew, const std::vector<std::pair<double, double>>& ps, double vth,
-          double floor)
+Ramp ramp(double v0, double slew, const std::vector<std::pair<double, double>>& ps, double vth, double floor)
 {
     Ramp r;
     double v = v0;
@@ -112,8 +110,7 @@ ClosedFormResult closed_form_nodes(const ClosedFormInput& in)
     r.vpx_v = cv::Mat_<double>(H, W);
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x)
-            r.vpx_v(y, x) = std::max(e.v_reset_v - in.i_px_a(y, x) * r.q_s(y, x) / e.c_px_f,
-                                     e.vpx_floor_v);
+            r.vpx_v(y, x) = std::max(e.v_reset_v - in.i_px_a(y, x) * r.q_s(y, x) / e.c_px_f, e.vpx_floor_v);
     return r;
 }
 

@@ -18,9 +18,9 @@
 namespace sehdr::kernels {
 
 struct ClosedFormInput {
-    cv::Mat_<double> i_px_a;   // large-photodiode photocurrent (A)
-    ElectricalParams e;        // hysteresis and delay must be 0
-    double t_adj_s = 0;        // 0: GL_EN high all frame; >= t_max: no pulse
+    cv::Mat_<double> i_px_a;  // large-photodiode photocurrent (A)
+    ElectricalParams e;       // hysteresis and delay must be 0
+    double t_adj_s = 0;       // 0: GL_EN high all frame; >= t_max: no pulse
     double t_max_s = 0.1;
     double pulse_width_s = 0;  // width of each GL_EN pulse (ideal switches)
     cv::Mat_<double> vth_v;    // optional per-pixel thresholds (else v_mid)
@@ -34,10 +34,10 @@ struct ClosedFormInput {
 };
 
 struct ClosedFormResult {
-    cv::Mat_<double> tint_s;   // integration time (s)
-    cv::Mat_<double> q_s;      // gain-weighted integration time (s)
-    cv::Mat_<double> vpx_v;    // final Vpx
-    cv::Mat_<double> va_v;     // Va at T_max
+    cv::Mat_<double> tint_s;            // integration time (s)
+    cv::Mat_<double> q_s;               // gain-weighted integration time (s)
+    cv::Mat_<double> vpx_v;             // final Vpx
+    cv::Mat_<double> va_v;              // Va at T_max
     std::vector<double> pulse_times_s;  // rising edges t_k
     std::vector<double> pulse_means_v;  // V̄_k taken by every Va at t_k
 };

@@ -16,11 +16,11 @@ namespace sehdr::kernels {
 struct FrameEffects {
     // Photocurrents: I_px,eff = I_px * prnu_gain + dark_px_a (A); the small
     // photodiode gets (I_px * prnu_gain * small_ratio_gain + dark_a_a) / m.
-    cv::Mat_<double> prnu_gain;          // PRNU (gain, ~1)
-    cv::Mat_<double> dark_px_a;          // dark current of the large photodiode (A)
-    cv::Mat_<double> dark_a_a;           // dark current of the small photodiode (A)
-    cv::Mat_<double> small_ratio_gain;   // mismatch of the area ratio m (gain on I_a)
-    cv::Mat_<double> c_a_f;              // per-node C_a (F), mismatch
+    cv::Mat_<double> prnu_gain;         // PRNU (gain, ~1)
+    cv::Mat_<double> dark_px_a;         // dark current of the large photodiode (A)
+    cv::Mat_<double> dark_a_a;          // dark current of the small photodiode (A)
+    cv::Mat_<double> small_ratio_gain;  // mismatch of the area ratio m (gain on I_a)
+    cv::Mat_<double> c_a_f;             // per-node C_a (F), mismatch
     // Buffer thresholds: Vth_i = Vmid + offset + vth_offset_v (fixed pattern
     // plus any per-frame jitter the noise model folds in, e.g. Va shot noise).
     cv::Mat_<double> vth_offset_v;
@@ -33,8 +33,7 @@ struct FrameEffects {
     // At readout: shot noise of the collected charge, read noise...  Called
     // with Vpx (V, before the rail), the gain-weighted integration time q (s)
     // and the effective photocurrent (A); modifies vpx in place.
-    std::function<void(cv::Mat_<double>& vpx_v, const cv::Mat_<double>& q_s, const cv::Mat_<double>& i_px_a)>
-        at_readout;
+    std::function<void(cv::Mat_<double>& vpx_v, const cv::Mat_<double>& q_s, const cv::Mat_<double>& i_px_a)> at_readout;
 
     bool needs_va_plane() const { return !va_reset_noise_v.empty() || bool(at_pulse_end); }
 };

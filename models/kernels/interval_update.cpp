@@ -23,8 +23,7 @@ T blocked_reduce(int rows, Body body)
         tbb::blocked_range<int>(0, nb, 1),
         [&](const tbb::blocked_range<int>& r) {
             for (int b = r.begin(); b != r.end(); ++b)
-                part[static_cast<std::size_t>(b)] =
-                    body(b * kRowsPerBlock, std::min(rows, (b + 1) * kRowsPerBlock));
+                part[static_cast<std::size_t>(b)] = body(b * kRowsPerBlock, std::min(rows, (b + 1) * kRowsPerBlock));
         },
         tbb::simple_partitioner());
     T total{};
@@ -69,8 +68,7 @@ Partial pass_rows(ArrayPlanes& P, const PassSpec& S, int r0, int r1)
         double row_wsum = 0, row_w = 0, row_wsq = 0;
         std::int64_t row_on = 0;
         for (int x = 0; x < W; ++x) {
-            const Thresholds th =
-                kVth ? Thresholds{vthp[x] - half_h, vthp[x] + half_h} : th_uniform;
+            const Thresholds th = kVth ? Thresholds{vthp[x] - half_h, vthp[x] + half_h} : th_uniform;
             const double a = ip[x] * (kCa ? kp[x] : S.k_a_uniform);
             NodeState n{S.load_va ? vap[x] : S.v_start_v, onp[x] != 0, qp[x], kTint ? tp[x] : 0.0};
             if (S.jump_at_start) n.on = decide_after_jump(n.on, n.v, th);
@@ -117,8 +115,8 @@ struct SepSeg {
 
 bool fast_path_applies(const ArrayPlanes& P, const PassSpec& S, UniformPrefix& pre, std::vector<SepSeg>& seps)
 {
-    if (!P.vth_v.empty() || !P.c_a_f.empty() || !P.k_a.empty() || !P.tint_s.empty() || S.hysteresis_v != 0 || S.force_on ||
-        S.load_va)
+    if (!P.vth_v.empty() || !P.c_a_f.empty() || !P.k_a.empty() || !P.tint_s.empty() || S.hysteresis_v != 0 ||
+        S.force_on || S.load_va)
         return false;
     const Thresholds th = make_thresholds(S.v_mid_v, 0.0);
     std::size_t i = 0;
@@ -186,9 +184,10 @@ inline __attribute__((always_inline)) RowSums row_sums4(const double* v, int n)
 // Built for AVX-512, AVX2 and the x86-64 baseline; the loader picks one.  All
 // use IEEE double arithmetic without contraction, so results do not depend
 // on which one runs.
-__attribute__((target_clones("avx512f", "avx2", "default")))
-Partial pass_rows_fast(ArrayPlanes& P, const PassSpec& S, const UniformPrefix& pre, const std::vector<SepSeg>& seps,
-                       int r0, int r1)
+__attribute__((target_clones("avx512f", "avx2", "default"))) Partial pass_rows_fast(ArrayPlanes& P, const PassSpec& S,
+                                                                                    const UniformPrefix& pre,
+                                                                                    const std::vector<SepSeg>& seps,
+                                                                                    int r0, int r1)
 {
     Partial acc;
     // A threshold at or below the rail is never crossed: -inf makes every
@@ -209,8 +208,7 @@ Partial pass_rows_fast(ArrayPlanes& P, const PassSpec& S, const UniformPrefix& p
     // again in this pass and the planes do not change; only the mean of Va is
     // needed.  A node ramps with absorbing floor, so several stretches act as
     // one of slew a_i * sum(g_j dt_j).
-    const bool dead = !pre.on_after[0] && !pre.on_after[1] && !S.store_va && pre.q_add[0] == 0.0 &&
-                      pre.q_add[1] == 0.0;
+    const bool dead = !pre.on_after[0] && !pre.on_after[1] && !S.store_va && pre.q_add[0] == 0.0 && pre.q_add[1] == 0.0;
     double g_dt = 0;
     for (const SepSeg& sg : seps) g_dt += sg.gain * sg.dt;
     for (int y = r0; y < r1; ++y) {
@@ -279,8 +277,8 @@ Partial pass_rows_fast(ArrayPlanes& P, const PassSpec& S, const UniformPrefix& p
 template <bool kVth, bool kCa, bool kTint>
 PassResult run_typed(ArrayPlanes& P, const PassSpec& S)
 {
-    const Partial p = blocked_reduce<Partial>(
-        P.height(), [&](int r0, int r1) { return pass_rows<kVth, kCa, kTint>(P, S, r0, r1); });
+    const Partial p =
+        blocked_reduce<Partial>(P.height(), [&](int r0, int r1) { return pass_rows<kVth, kCa, kTint>(P, S, r0, r1); });
     return {p.wsum, p.w, p.wsq, p.on};
 }
 
@@ -371,8 +369,8 @@ double mean_slew_a(const ArrayPlanes& P, double k_a_uniform)
     return s.num / s.den;
 }
 
-void compute_vpx(const ArrayPlanes& P, double v_reset_v, double c_px_f, double vpx_floor_v,
-                 double delay_q_s, cv::Mat_<double>& vpx_v)
+void compute_vpx(const ArrayPlanes& P, double v_reset_v, double c_px_f, double vpx_floor_v, double delay_q_s,
+                 cv::Mat_<double>& vpx_v)
 {
     compute_vpx(P.i_px_a, P.q_s, v_reset_v, c_px_f, vpx_floor_v, delay_q_s, vpx_v);
 }
@@ -383,18 +381,15 @@ void compute_vpx(const cv::Mat_<double>& I, const cv::Mat_<double>& Q, double v_
     if (I.size() != Q.size()) throw std::logic_error("compute_vpx: current and on-time planes differ in size");
     vpx_v.create(I.rows, I.cols);
     const double inv_c = 1.0 / c_px_f;
-    tbb::parallel_for(tbb::blocked_range<int>(0, I.rows, kRowsPerBlock),
-                      [&](const tbb::blocked_range<int>& r) {
-                          for (int y = r.begin(); y != r.end(); ++y) {
-                              const double* ip = I[y];
-                              const double* qp = Q[y];
-                              double* out = vpx_v[y];
-                              for (int x = 0; x < I.cols; ++x)
-                                  out[x] = std::max(
-                                      v_reset_v - ip[x] * (qp[x] + delay_q_s) * inv_c,
-                                      vpx_floor_v);
-                          }
-                      });
+    tbb::parallel_for(tbb::blocked_range<int>(0, I.rows, kRowsPerBlock), [&](const tbb::blocked_range<int>& r) {
+        for (int y = r.begin(); y != r.end(); ++y) {
+            const double* ip = I[y];
+            const double* qp = Q[y];
+            double* out = vpx_v[y];
+            for (int x = 0; x < I.cols; ++x)
+                out[x] = std::max(v_reset_v - ip[x] * (qp[x] + delay_q_s) * inv_c, vpx_floor_v);
+        }
+    });
 }
 
 }  // namespace sehdr::kernels

@@ -15,14 +15,14 @@ namespace sehdr::kernels {
 
 // Electrical constants of the array (docs/design.md §1–2).  SI units.
 struct ElectricalParams {
-    double v_reset_v = 1.5;     // Vrst of both nodes after RST
-    double v_mid_v = 0.75;      // nominal buffer threshold (middle of the Va range)
-    double va_floor_v = 0.0;    // VL_a: the small photodiode's junction stops discharging
-    double vpx_floor_v = 0.0;   // VL_px
-    double c_px_f = 20e-15;     // large (image-forming) node capacitance
-    double c_a_f = 20e-15;      // small (Va) node capacitance
-    double m = 1.0;             // area ratio: I_a = I_px / m
-    double hysteresis_v = 0.0;  // buffer hysteresis, full width (falls at Vth-h/2, rises at Vth+h/2)
+    double v_reset_v = 1.5;       // Vrst of both nodes after RST
+    double v_mid_v = 0.75;        // nominal buffer threshold (middle of the Va range)
+    double va_floor_v = 0.0;      // VL_a: the small photodiode's junction stops discharging
+    double vpx_floor_v = 0.0;     // VL_px
+    double c_px_f = 20e-15;       // large (image-forming) node capacitance
+    double c_a_f = 20e-15;        // small (Va) node capacitance
+    double m = 1.0;               // area ratio: I_a = I_px / m
+    double hysteresis_v = 0.0;    // buffer hysteresis, full width (falls at Vth-h/2, rises at Vth+h/2)
     double buffer_delay_s = 0.0;  // buffer propagation delay, both transitions
 };
 
@@ -53,10 +53,7 @@ inline double fall_crossing_s(double v0, double slew, double fall_v, double floo
     return std::max((v0 - fall_v) / slew, 0.0);
 }
 
-inline double ramp_v(double v0, double slew, double t, double floor_v)
-{
-    return std::max(v0 - slew * t, floor_v);
-}
+inline double ramp_v(double v0, double slew, double t, double floor_v) { return std::max(v0 - slew * t, floor_v); }
 
 // Result of one pixel over one segment.
 struct SegmentStep {
@@ -67,8 +64,8 @@ struct SegmentStep {
 
 // `window_s` is how much of the segment counts towards integration (the frame's
 // counting window may end inside it, see interval_update.hpp on buffer delay).
-inline SegmentStep step_segment(bool on, double v0, double slew, double dt_s, double window_s,
-                                const Thresholds& th, double floor_v)
+inline SegmentStep step_segment(bool on, double v0, double slew, double dt_s, double window_s, const Thresholds& th,
+                                double floor_v)
 {
     SegmentStep r{0.0, on, ramp_v(v0, slew, dt_s, floor_v)};
     if (on) {

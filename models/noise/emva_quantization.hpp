@@ -29,15 +29,15 @@ QuantizedMoments quantized_moments(double sigma2_dn2, double mean_dn, double spr
 struct QuantizedFit {
     bool ok = false;
     double K_dn_per_e = 0;
-    double sigma0_dn2 = 0;          // temporal dark variance before quantization (DN^2)
-    double sigma_d_e = 0;           // sqrt(sigma0_dn2) / K
-    std::size_t points = 0;         // points fitted (dark + illuminated up to 70 % of saturation)
+    double sigma0_dn2 = 0;   // temporal dark variance before quantization (DN^2)
+    double sigma_d_e = 0;    // sqrt(sigma0_dn2) / K
+    std::size_t points = 0;  // points fitted (dark + illuminated up to 70 % of saturation)
     double rms_relative_residual = 0;
     int iterations = 0;
-    double R_dn_per_photon = 0;     // fitted responsivity
-    double dark_level_dn = 0;       // noise-free dark level (the measured mean is biased towards a code)
-    double dsnu_dn2 = 0;            // fitted spread of the dark levels (robust to hot pixels)
-    double prnu_fraction = 0;       // PRNU used (the standard's, measured at 50 %)
+    double R_dn_per_photon = 0;  // fitted responsivity
+    double dark_level_dn = 0;    // noise-free dark level (the measured mean is biased towards a code)
+    double dsnu_dn2 = 0;         // fitted spread of the dark levels (robust to hot pixels)
+    double prnu_fraction = 0;    // PRNU used (the standard's, measured at 50 %)
 };
 
 // The fitted model's temporal variance (DN^2) at a number of photons.

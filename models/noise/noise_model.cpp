@@ -37,7 +37,8 @@ cv::Mat_<double> dark_pattern(int w, int h, const MismatchConfig& m, Stream s_ln
                hot = CounterRng::per_frame(m.seed, s_hot);
     return fill(w, h, [&](std::uint64_t i, int, int) {
         double v = m.dsnu > 0 ? std::exp(sl * ln.normal(i) - 0.5 * sl * sl) : 1.0;
-        if (m.hot_fraction > 0 && sel.uniform(i, 0) < m.hot_fraction) v *= 1.0 - m.hot_scale * std::log(hot.uniform(i, 0));
+        if (m.hot_fraction > 0 && sel.uniform(i, 0) < m.hot_fraction)
+            v *= 1.0 - m.hot_scale * std::log(hot.uniform(i, 0));
         return v;
     });
 }
@@ -69,7 +70,8 @@ NoiseModel::NoiseModel(const config::CoreConfig& core, const NoiseConfig& cfg, c
         }
         if (m.ratio_sigma > 0) {
             const auto c = CounterRng::per_frame(m.seed, Stream::ratio);
-            ratio_ = fill(nw_, nh_, [&](std::uint64_t i, int, int) { return std::max(1.0 + m.ratio_sigma * c.normal(i), 0.0); });
+            ratio_ = fill(nw_, nh_,
+                          [&](std::uint64_t i, int, int) { return std::max(1.0 + m.ratio_sigma * c.normal(i), 0.0); });
         }
         if (m.threshold_sigma_v > 0) {
             const auto c = CounterRng::per_frame(m.seed, Stream::vth);
@@ -120,8 +122,10 @@ kernels::FrameEffects NoiseModel::frame(std::int64_t frame) const
     const double kt = kBoltzmann_J_per_K * n.temperature_k;
 
     if (n.reset_ktc && kt > 0) {
-        const auto cva = CounterRng::per_frame(seed, Stream::rst_va, fr), cpx = CounterRng::per_frame(seed, Stream::rst_vpx, fr);
-        fx.va_reset_noise_v = fill(nw_, nh_, [&](std::uint64_t i, int y, int x) { return std::sqrt(kt / ca(y, x)) * cva.normal(i); });
+        const auto cva = CounterRng::per_frame(seed, Stream::rst_va, fr),
+                   cpx = CounterRng::per_frame(seed, Stream::rst_vpx, fr);
+        fx.va_reset_noise_v =
+            fill(nw_, nh_, [&](std::uint64_t i, int y, int x) { return std::sqrt(kt / ca(y, x)) * cva.normal(i); });
         const double s = std::sqrt(kt / c_px_f_);
         fx.vpx_reset_noise_v = fill(w_, h_, [&](std::uint64_t i, int, int) { return s * cpx.normal(i); });
     }
@@ -152,7 +156,8 @@ kernels::FrameEffects NoiseModel::frame(std::int64_t frame) const
     if (n.photon_shot || n.read_sigma_v > 0) {
         const bool shot = n.photon_shot;
         const double read = n.read_sigma_v, cpx = c_px_f_, delay = delay_s_;
-        const auto cs = CounterRng::per_frame(seed, Stream::shot_px, fr), cr = CounterRng::per_frame(seed, Stream::read, fr);
+        const auto cs = CounterRng::per_frame(seed, Stream::shot_px, fr),
+                   cr = CounterRng::per_frame(seed, Stream::read, fr);
         const int w = w_, h = h_;
         fx.at_readout = [=](cv::Mat_<double>& vpx, const cv::Mat_<double>& q_s, const cv::Mat_<double>& i_px) {
             const double e_per_v = cpx / kElementaryCharge_C;

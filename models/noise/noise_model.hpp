@@ -11,8 +11,8 @@
 #pragma once
 
 #include "config/sim_config.hpp"
-#include "noise/noise_config.hpp"
 #include "kernels/frame_effects.hpp"
+#include "noise/noise_config.hpp"
 
 #include <opencv2/core.hpp>
 

@@ -6,12 +6,12 @@
 namespace sehdr::pixel {
 
 struct AreaInputs {
-    double pitch_m = 19.6e-6;     // pixel.pitch
-    double fill_factor = 0.25;    // pixel.fill_factor: large photodiode / pixel area, paper's pixel
-    double m = 1.0;               // pixel.m: small photodiode area = large area / m
-    double buffer_m2 = 20e-12;    // pixel.area.buffer: one buffer (comparator inverter + its n-well share)
-    double switch_m2 = 2e-12;     // pixel.area.switch: one GL_EN switch (2 per node: 4 neighbours, each shared)
-    int va_share = 1;             // pixel.va_share: k
+    double pitch_m = 19.6e-6;   // pixel.pitch
+    double fill_factor = 0.25;  // pixel.fill_factor: large photodiode / pixel area, paper's pixel
+    double m = 1.0;             // pixel.m: small photodiode area = large area / m
+    double buffer_m2 = 20e-12;  // pixel.area.buffer: one buffer (comparator inverter + its n-well share)
+    double switch_m2 = 2e-12;   // pixel.area.switch: one GL_EN switch (2 per node: 4 neighbours, each shared)
+    int va_share = 1;           // pixel.va_share: k
 };
 
 struct AreaEstimate {

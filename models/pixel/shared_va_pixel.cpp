@@ -8,7 +8,8 @@ namespace sehdr::pixel {
 SharedVaPixel::SharedVaPixel(int width, int height, int k)
     : PixelArchitecture(width, height), k_(k), nw_((width + k - 1) / k), nh_((height + k - 1) / k)
 {
-    if (k < 1 || width < 1 || height < 1) throw std::invalid_argument("SharedVaPixel: k, width and height must be >= 1");
+    if (k < 1 || width < 1 || height < 1)
+        throw std::invalid_argument("SharedVaPixel: k, width and height must be >= 1");
 }
 
 int SharedVaPixel::pixels_of_node(int nx, int ny) const

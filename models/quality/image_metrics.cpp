@@ -81,9 +81,8 @@ ImageFigures image_figures(const cv::Mat& img, const cv::Mat& luminance)
     std::vector<int> idx(img.total());
     std::iota(idx.begin(), idx.end(), 0);
     const std::size_t q = idx.size() / 4;
-    std::nth_element(idx.begin(), idx.begin() + std::ptrdiff_t(q), idx.end(), [&](int a, int b) {
-        return L[a] < L[b] || (L[a] == L[b] && a < b);
-    });
+    std::nth_element(idx.begin(), idx.begin() + std::ptrdiff_t(q), idx.end(),
+                     [&](int a, int b) { return L[a] < L[b] || (L[a] == L[b] && a < b); });
     double s = 0, ss = 0;
     for (std::size_t i = 0; i < q; ++i) {
         const double v = I[idx[i]] / 255.0;

@@ -17,7 +17,7 @@ struct ImageFigures {
     int clip_code = -1;             // its code (-1: none)
     double entropy_bits = 0;        // Shannon entropy of the 256-bin histogram
     double mean_code = 0;
-    double dark_rms_contrast = 0;   // sd of code/255 over the scene's darkest quarter
+    double dark_rms_contrast = 0;  // sd of code/255 over the scene's darkest quarter
 };
 
 // A flat clip: among the codes in the top 10 % of the used range [lowest,

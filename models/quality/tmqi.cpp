@@ -131,8 +131,8 @@ double tmqi_naturalness(const cv::Mat& ldr_in)
         }
     const double sig = weighted / double(L.rows * L.cols);
     const double mode = (k::contrast_a - 1) / (k::contrast_a + k::contrast_b - 2);
-    const double pc = betapdf(sig / k::contrast_norm, k::contrast_a, k::contrast_b) /
-                      betapdf(mode, k::contrast_a, k::contrast_b);
+    const double pc =
+        betapdf(sig / k::contrast_norm, k::contrast_a, k::contrast_b) / betapdf(mode, k::contrast_a, k::contrast_b);
     const double z = (u - k::brightness_mean) / k::brightness_sd;
     const double pb = std::exp(-0.5 * z * z);
     return pb * pc;
@@ -142,8 +142,7 @@ TmqiResult tmqi(const cv::Mat& hdr_in, const cv::Mat& ldr_in)
 {
     cv::Mat hdr = to_double(hdr_in, "scene luminance");
     cv::Mat ldr = to_double(ldr_in, "8-bit image");
-    if (hdr.size() != ldr.size())
-        throw std::invalid_argument("tmqi: the image and the scene luminance differ in size");
+    if (hdr.size() != ldr.size()) throw std::invalid_argument("tmqi: the image and the scene luminance differ in size");
     if (hdr.rows < kTmqiMinSide || hdr.cols < kTmqiMinSide)
         throw std::invalid_argument("tmqi: images must be at least " + std::to_string(kTmqiMinSide) +
                                     " px on each side (five scales of an 11x11 window)");

@@ -23,10 +23,10 @@
 namespace sehdr::quality {
 
 struct TmqiResult {
-    double q = 0;                       // TMQI in [0, 1]
-    double s = 0;                       // structural fidelity
-    double n = 0;                       // statistical naturalness
-    std::array<double, 5> s_local{};    // mean local fidelity per scale (finest first)
+    double q = 0;                     // TMQI in [0, 1]
+    double s = 0;                     // structural fidelity
+    double n = 0;                     // statistical naturalness
+    std::array<double, 5> s_local{};  // mean local fidelity per scale (finest first)
 };
 
 namespace tmqi_constants {

@@ -11,8 +11,7 @@ cv::Mat_<int> switch_count(int width, int height)
     if (width < 1 || height < 1) throw std::invalid_argument("switch_count: empty grid");
     cv::Mat_<int> n(height, width, 0);
     for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x)
-            n(y, x) = (x > 0) + (x < width - 1) + (y > 0) + (y < height - 1);
+        for (int x = 0; x < width; ++x) n(y, x) = (x > 0) + (x < width - 1) + (y > 0) + (y < height - 1);
     return n;
 }
 
@@ -48,8 +47,7 @@ cv::Mat_<double> charge_injection_dv(const cv::Mat_<double>& c, const ChargeInje
     return q;
 }
 
-cv::Mat_<double> charge_injection_dv(int width, int height, double c_a_f,
-                                     const ChargeInjectionParams& p)
+cv::Mat_<double> charge_injection_dv(int width, int height, double c_a_f, const ChargeInjectionParams& p)
 {
     return charge_injection_dv(cv::Mat_<double>(height, width, c_a_f), p);
 }

@@ -32,10 +32,8 @@ struct ChargeInjectionParams {
 cv::Mat_<int> switch_count(int width, int height);
 
 // ΔV plane (V) for per-node capacitances c_a_f (F, H×W, all > 0).
-cv::Mat_<double> charge_injection_dv(const cv::Mat_<double>& c_a_f,
-                                     const ChargeInjectionParams& p);
+cv::Mat_<double> charge_injection_dv(const cv::Mat_<double>& c_a_f, const ChargeInjectionParams& p);
 // Same, every node c_a_f.
-cv::Mat_<double> charge_injection_dv(int width, int height, double c_a_f,
-                                     const ChargeInjectionParams& p);
+cv::Mat_<double> charge_injection_dv(int width, int height, double c_a_f, const ChargeInjectionParams& p);
 
 }  // namespace sehdr::rc

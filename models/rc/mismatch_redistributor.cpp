@@ -1,8 +1,8 @@
 #include "rc/mismatch_redistributor.hpp"
 
+#include "kernels/rng.hpp"
 #include "rc/cram14.hpp"
 #include "rc/rc_redistributor.hpp"  // plane_hash
-#include "kernels/rng.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,8 +27,7 @@ cv::Mat_<double> make_c_a_plane(int w, int h, double c_a_f, double sigma_rel, st
     return c;
 }
 
-SwitchConductances make_conductances(int w, int h, double r_on_ohm, double sigma_rel,
-                                     std::uint64_t seed)
+SwitchConductances make_conductances(int w, int h, double r_on_ohm, double sigma_rel, std::uint64_t seed)
 {
     if (w < 1 || h < 1 || !(r_on_ohm > 0.0) || !(sigma_rel >= 0.0))
         throw std::invalid_argument("make_conductances: bad size, R_on or sigma");
@@ -58,14 +57,17 @@ inline const double* flat(const cv::Mat_<double>& m) { return m.ptr<double>(); }
 
 }  // namespace
 
-MismatchedRcRedistributor::MismatchedRcRedistributor(cv::Mat_<double> c, SwitchConductances g,
-                                                     double tolerance_v, int max_iterations)
-    : basis_(c.cols, c.rows), c_(c.clone()), g_{g.right_s.clone(), g.down_s.clone()},
-      tol_v_(tolerance_v), max_iter_(max_iterations)
+MismatchedRcRedistributor::MismatchedRcRedistributor(cv::Mat_<double> c, SwitchConductances g, double tolerance_v,
+                                                     int max_iterations)
+    : basis_(c.cols, c.rows),
+      c_(c.clone()),
+      g_{g.right_s.clone(), g.down_s.clone()},
+      tol_v_(tolerance_v),
+      max_iter_(max_iterations)
 {
     const int w = c.cols, h = c.rows;
-    if (g_.right_s.rows != h || g_.right_s.cols != std::max(w - 1, 0) ||
-        g_.down_s.rows != std::max(h - 1, 0) || g_.down_s.cols != w)
+    if (g_.right_s.rows != h || g_.right_s.cols != std::max(w - 1, 0) || g_.down_s.rows != std::max(h - 1, 0) ||
+        g_.down_s.cols != w)
         throw std::invalid_argument("MismatchedRcRedistributor: conductance planes must be "
                                     "H x (W-1) and (H-1) x W");
     if (!(tolerance_v > 0.0) || max_iterations < 1)
@@ -96,10 +98,9 @@ MismatchedRcRedistributor::MismatchedRcRedistributor(cv::Mat_<double> c, SwitchC
     }
     g_mean_ = ng ? gsum / ng : 1.0;
     g_min_ = ng ? gmin : 1.0;
-    tau_bound_s_ = basis_.lambda_min() > 0.0 ? c_max_ / (g_min_ * basis_.lambda_min())
-                                             : std::numeric_limits<double>::infinity();
-    for (auto* m : {&w0_, &acc_, &tmp_, &x_.re, &x_.im, &r_.re, &r_.im, &z_.re, &z_.im, &p_.re,
-                    &p_.im, &q_.re, &q_.im})
+    tau_bound_s_ =
+        basis_.lambda_min() > 0.0 ? c_max_ / (g_min_ * basis_.lambda_min()) : std::numeric_limits<double>::infinity();
+    for (auto* m : {&w0_, &acc_, &tmp_, &x_.re, &x_.im, &r_.re, &r_.im, &z_.re, &z_.im, &p_.re, &p_.im, &q_.re, &q_.im})
         m->create(h, w);
 }
 
@@ -154,9 +155,7 @@ void MismatchedRcRedistributor::solve_pattern(const cv::Mat_<double>& slew)
     auto precond = [&](const cv::Mat_<double>& r, cv::Mat_<double>& z) {
         basis_.forward(r, spec_a_);
         const double gm = g_mean_;
-        basis_.for_each_slot(spec_a_, [gm](double& v, double lam) {
-            v = lam > 0.0 ? v / (gm * lam) : 0.0;
-        });
+        basis_.for_each_slot(spec_a_, [gm](double& v, double lam) { v = lam > 0.0 ? v / (gm * lam) : 0.0; });
         basis_.inverse(spec_a_, z);
     };
     auto norm2 = [n](const cv::Mat_<double>& m) {
@@ -199,8 +198,7 @@ void MismatchedRcRedistributor::solve_pattern(const cv::Mat_<double>& slew)
     pattern_ -= cu;
 }
 
-void MismatchedRcRedistributor::precondition_shifted(double t, cplx theta, const CPlane& r,
-                                                     CPlane& z)
+void MismatchedRcRedistributor::precondition_shifted(double t, cplx theta, const CPlane& r, CPlane& z)
 {
     basis_.forward(r.re, spec_a_);
     basis_.forward(r.im, spec_b_);
@@ -235,8 +233,7 @@ void MismatchedRcRedistributor::apply_shifted(double t, cplx theta, const CPlane
 }
 
 int MismatchedRcRedistributor::solve_shifted(double t, cplx theta, const cv::Mat_<double>& b_re,
-                                             const cv::Mat_<double>& b_im, double target_v,
-                                             double& bound_v)
+                                             const cv::Mat_<double>& b_im, double target_v, double& bound_v)
 {
     // Preconditioned COCG (van der Vorst & Melissen 1990) for the complex
     // symmetric system (t·K − θ·C)·x = b; bilinear (unconjugated) products.
@@ -280,8 +277,7 @@ int MismatchedRcRedistributor::solve_shifted(double t, cplx theta, const cv::Mat
         const double ar = alpha.real(), ai = alpha.imag();
         {
             double *xr = flat(x_.re), *xi = flat(x_.im), *rr = flat(r_.re), *ri = flat(r_.im);
-            const double *pr = flat(p_.re), *pi = flat(p_.im), *qr = flat(q_.re),
-                         *qi = flat(q_.im);
+            const double *pr = flat(p_.re), *pi = flat(p_.im), *qr = flat(q_.re), *qi = flat(q_.im);
             for (int i = 0; i < n; ++i) {
                 xr[i] += ar * pr[i] - ai * pi[i];
                 xi[i] += ar * pi[i] + ai * pr[i];
@@ -323,15 +319,13 @@ bool MismatchedRcRedistributor::update_slew(const cv::Mat_<double>& slew, double
     return !slew_zero_;
 }
 
-double MismatchedRcRedistributor::settle_time_s(const cv::Mat_<double>& va,
-                                                const cv::Mat_<double>& slew, double gain)
+double MismatchedRcRedistributor::settle_time_s(const cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain)
 {
     const int w = basis_.width(), h = basis_.height();
     const int n = w * h;
     if (va.rows != h || va.cols != w || (!slew.empty() && (slew.rows != h || slew.cols != w)))
         throw std::invalid_argument("MismatchedRcRedistributor::settle_time_s: plane size differs");
-    if (!std::isfinite(gain))
-        throw std::invalid_argument("MismatchedRcRedistributor::settle_time_s: gain not finite");
+    if (!std::isfinite(gain)) throw std::invalid_argument("MismatchedRcRedistributor::settle_time_s: gain not finite");
     if (!(basis_.lambda_min() > 0.0)) return 0.0;
     const bool have_slew = update_slew(slew, gain);
     cv::Mat_<double> v = va.isContinuous() ? va : va.clone();
@@ -354,15 +348,14 @@ double MismatchedRcRedistributor::settle_time_s(const cv::Mat_<double>& va,
     return (std::log(x / kCheapResidualV) + 1e-6) / rate;
 }
 
-void MismatchedRcRedistributor::apply(cv::Mat_<double>& va, const cv::Mat_<double>& slew,
-                                      double gain, double t)
+void MismatchedRcRedistributor::apply(cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain, double t)
 {
     const int w = basis_.width(), h = basis_.height();
     const int n = w * h;
     if (va.rows != h || va.cols != w)
-        throw std::invalid_argument("MismatchedRcRedistributor::apply: va plane is " +
-                                    std::to_string(va.cols) + "x" + std::to_string(va.rows) +
-                                    ", expected " + std::to_string(w) + "x" + std::to_string(h));
+        throw std::invalid_argument("MismatchedRcRedistributor::apply: va plane is " + std::to_string(va.cols) + "x" +
+                                    std::to_string(va.rows) + ", expected " + std::to_string(w) + "x" +
+                                    std::to_string(h));
     if (!slew.empty() && (slew.rows != h || slew.cols != w))
         throw std::invalid_argument("MismatchedRcRedistributor::apply: slew size differs from va");
     if (!(t >= 0.0) || !std::isfinite(t) || !std::isfinite(gain))
@@ -392,8 +385,7 @@ void MismatchedRcRedistributor::apply(cv::Mat_<double>& va, const cv::Mat_<doubl
     const double to_inf = 1.0 / std::sqrt(c_min_);
     if (have_slew) report_.pattern_bound_v = std::abs(gain) * pattern_res_bound_;
 
-    const double decay =
-        basis_.lambda_min() > 0.0 ? std::exp(-t * g_min_ * basis_.lambda_min() / c_max_) : 1.0;
+    const double decay = basis_.lambda_min() > 0.0 ? std::exp(-t * g_min_ * basis_.lambda_min() / c_max_) : 1.0;
     double* out = flat(v);
     if (decay * normc * to_inf < kCheapResidualV) {
         report_.cheap_path = true;
@@ -433,8 +425,7 @@ void MismatchedRcRedistributor::apply(cv::Mat_<double>& va, const cv::Mat_<doubl
             cv::minMaxLoc(slew, &mn, &mx);
             a_max = std::max(std::abs(mn), std::abs(mx));
         }
-        if (v0_min - std::abs(gain) * t * a_max <= floor_v_)
-            report_.clip_bound_v = std::abs(gain) * t * a_max;
+        if (v0_min - std::abs(gain) * t * a_max <= floor_v_) report_.clip_bound_v = std::abs(gain) * t * a_max;
         cv::max(v, floor_v_, v);
     }
     if (v.data != va.data) v.copyTo(va);

@@ -51,26 +51,21 @@ struct SwitchConductances {
 
 // Per-node C_a = c_a·(1 + σ·n_i), n_i standard normal from (seed, node index);
 // clamped at 0.1·c_a (a 9σ event for the allowed σ ≤ 0.1; documented).
-cv::Mat_<double> make_c_a_plane(int width, int height, double c_a_f, double sigma_rel,
-                                std::uint64_t seed);
+cv::Mat_<double> make_c_a_plane(int width, int height, double c_a_f, double sigma_rel, std::uint64_t seed);
 // Per-switch R = r_on·(1 + σ·n_e) (clamped at 0.1·r_on), returned as G = 1/R.
-SwitchConductances make_conductances(int width, int height, double r_on_ohm, double sigma_rel,
-                                     std::uint64_t seed);
+SwitchConductances make_conductances(int width, int height, double r_on_ohm, double sigma_rel, std::uint64_t seed);
 
 struct MismatchSolveReport {
     bool cheap_path = false;
-    bool converged = true;        // every CG solve met its share of the tolerance
-    int iterations = 0;           // CG iterations in the last pulse (all solves)
+    bool converged = true;  // every CG solve met its share of the tolerance
+    int iterations = 0;     // CG iterations in the last pulse (all solves)
     int max_solve_iterations = 0;
-    double cg_bound_v = 0.0;        // from the CG residuals of the 7 shifted solves
-    double rational_bound_v = 0.0;  // (14,14) approximation of exp
-    double pattern_bound_v = 0.0;   // quasi-static solve (0 without photocurrent)
-    double transient_bound_v = 0.0; // cheap path: neglected transient
-    double clip_bound_v = 0.0;      // floor clipping after the pulse (one-sided, V* ≥ result)
-    double total_bound_v() const
-    {
-        return cg_bound_v + rational_bound_v + pattern_bound_v + transient_bound_v;
-    }
+    double cg_bound_v = 0.0;         // from the CG residuals of the 7 shifted solves
+    double rational_bound_v = 0.0;   // (14,14) approximation of exp
+    double pattern_bound_v = 0.0;    // quasi-static solve (0 without photocurrent)
+    double transient_bound_v = 0.0;  // cheap path: neglected transient
+    double clip_bound_v = 0.0;       // floor clipping after the pulse (one-sided, V* ≥ result)
+    double total_bound_v() const { return cg_bound_v + rational_bound_v + pattern_bound_v + transient_bound_v; }
 };
 
 class MismatchedRcRedistributor {
@@ -79,19 +74,17 @@ public:
 
     // tolerance_v: target for the CG part of the bound (the rational part is
     // fixed by the approximation).  max_iterations per solve.
-    MismatchedRcRedistributor(cv::Mat_<double> c_a_f, SwitchConductances g,
-                              double tolerance_v = 1e-9, int max_iterations = 300);
+    MismatchedRcRedistributor(cv::Mat_<double> c_a_f, SwitchConductances g, double tolerance_v = 1e-9,
+                              int max_iterations = 300);
 
     // Same contract as RcRedistributor::apply (slew a_i in V/s, I_i = C_i·a_i).
-    void apply(cv::Mat_<double>& va_v, const cv::Mat_<double>& slew_v_per_s, double gain,
-               double duration_s);
+    void apply(cv::Mat_<double>& va_v, const cv::Mat_<double>& slew_v_per_s, double gain, double duration_s);
 
     // Pulse length after which the neglected transient of a pulse starting
     // from va_v is below kCheapResidualV (its cheap-path test, with the
     // Courant–Fischer lower bound on the slowest rate): apply() over at least
     // this duration takes the cheap path.  0 when already below.
-    double settle_time_s(const cv::Mat_<double>& va_v, const cv::Mat_<double>& slew_v_per_s,
-                         double gain);
+    double settle_time_s(const cv::Mat_<double>& va_v, const cv::Mat_<double>& slew_v_per_s, double gain);
 
     void set_va_floor(double va_floor_v) { floor_v_ = va_floor_v; }
     const MismatchSolveReport& last_report() const { return report_; }

@@ -26,8 +26,8 @@ std::vector<double> eigen_1d(int n_grid, int n_modes)
 ModalBasis::ModalBasis(int width, int height) : w_(width), h_(height)
 {
     if (width < 1 || height < 1)
-        throw std::invalid_argument("ModalBasis: grid size must be at least 1x1, got " +
-                                    std::to_string(width) + "x" + std::to_string(height));
+        throw std::invalid_argument("ModalBasis: grid size must be at least 1x1, got " + std::to_string(width) + "x" +
+                                    std::to_string(height));
     // A 1-wide dimension has the single mode 0 and needs no extension; a
     // 1×1 grid goes through the DFT because cv::dct refuses it.
     mirrored_ = (w_ % 2 != 0 && w_ > 1) || (h_ % 2 != 0 && h_ > 1) || (w_ == 1 && h_ == 1);
@@ -79,9 +79,9 @@ ModalBasis::ModalBasis(int width, int height) : w_(width), h_(height)
 void ModalBasis::forward(const cv::Mat_<double>& field, cv::Mat_<double>& spec)
 {
     if (field.rows != h_ || field.cols != w_)
-        throw std::invalid_argument("ModalBasis::forward: plane is " + std::to_string(field.cols) +
-                                    "x" + std::to_string(field.rows) + ", expected " +
-                                    std::to_string(w_) + "x" + std::to_string(h_));
+        throw std::invalid_argument("ModalBasis::forward: plane is " + std::to_string(field.cols) + "x" +
+                                    std::to_string(field.rows) + ", expected " + std::to_string(w_) + "x" +
+                                    std::to_string(h_));
     if (!mirrored_) {
         cv::dct(field, spec);
         return;

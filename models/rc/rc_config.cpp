@@ -46,8 +46,7 @@ void register_rc_params(config::Registry& reg, RcConfig& cfg)
     reg.add_bool("switches.charge_injection.enabled", &cfg.charge_injection.enabled, false)
         .describe("Apply GL_EN charge injection and clock feedthrough when the switches open "
                   "(border pattern: interior nodes touch 4 switches, edges 3, corners 2)");
-    reg.add_real("switches.charge_injection.q_per_switch", &cfg.charge_injection.q_per_switch_c,
-                 -0.1e-15)
+    reg.add_real("switches.charge_injection.q_per_switch", &cfg.charge_injection.q_per_switch_c, -0.1e-15)
         .unit("C")
         .describe("Charge one opening switch leaves on each of the two nodes it connects "
                   "(half its channel charge plus overlap feedthrough; negative = electrons, "
@@ -71,8 +70,7 @@ void register_rc_params(config::Registry& reg, RcConfig& cfg)
         .describe("Relative standard deviation of the switch on-resistance from switch to "
                   "switch (rc model, applied when mismatch.enabled)")
         .range(0.0, 0.5);
-    reg.add_seed("mismatch.rc_seed", &cfg.mismatch.seed, 12)
-        .describe("Seed of the C_a and R_on mismatch planes");
+    reg.add_seed("mismatch.rc_seed", &cfg.mismatch.seed, 12).describe("Seed of the C_a and R_on mismatch planes");
 }
 
 void validate_rc(const RcConfig& cfg, double c_a_f, double pulse_width_s, double t_adj_s)
@@ -80,8 +78,7 @@ void validate_rc(const RcConfig& cfg, double c_a_f, double pulse_width_s, double
     require_positive("switches.r_on", cfg.r_on_ohm, "Ohm");
     require_positive("pixel.c_a", c_a_f, "F");
     require_positive("switches.pulse_width", pulse_width_s, "s");
-    if (!std::isfinite(t_adj_s) || t_adj_s < 0.0)
-        fail("sequencer.t_adj", t_adj_s, "must be a finite value >= 0 s");
+    if (!std::isfinite(t_adj_s) || t_adj_s < 0.0) fail("sequencer.t_adj", t_adj_s, "must be a finite value >= 0 s");
     if (t_adj_s > 0.0 && pulse_width_s >= t_adj_s)
         throw config::ConfigError("switches.pulse_width = " + num(pulse_width_s) +
                                   " s overlaps the next pulse: it must be shorter than "

@@ -13,20 +13,20 @@
 namespace sehdr::rc {
 
 struct ChargeInjectionConfig {
-    bool enabled = false;            // switches.charge_injection.enabled
+    bool enabled = false;              // switches.charge_injection.enabled
     double q_per_switch_c = -0.1e-15;  // charge one opening switch leaves on EACH of its two nodes (C)
-    double sigma_c = 0.005e-15;      // random part of that charge, per switch, σ (C)
-    std::uint64_t seed = 11;         // switches.charge_injection.seed
+    double sigma_c = 0.005e-15;        // random part of that charge, per switch, σ (C)
+    std::uint64_t seed = 11;           // switches.charge_injection.seed
 };
 
 struct RcMismatchConfig {
-    double c_a_sigma_rel = 0.01;     // mismatch.c_a_sigma_rel: σ(C_a)/C_a per node (–)
-    double r_on_sigma_rel = 0.05;    // mismatch.r_on_sigma_rel: σ(R_on)/R_on per switch (–)
-    std::uint64_t seed = 12;         // mismatch.rc_seed
+    double c_a_sigma_rel = 0.01;   // mismatch.c_a_sigma_rel: σ(C_a)/C_a per node (–)
+    double r_on_sigma_rel = 0.05;  // mismatch.r_on_sigma_rel: σ(R_on)/R_on per switch (–)
+    std::uint64_t seed = 12;       // mismatch.rc_seed
 };
 
 struct RcConfig {
-    double r_on_ohm = 10e3;          // switches.r_on: on-resistance of one switch (Ω)
+    double r_on_ohm = 10e3;              // switches.r_on: on-resistance of one switch (Ω)
     double mismatch_tolerance_v = 1e-9;  // switches.mismatch_tolerance: CG target (V)
     ChargeInjectionConfig charge_injection;
     RcMismatchConfig mismatch;

@@ -15,8 +15,7 @@ std::uint64_t plane_hash(const cv::Mat_<double>& m)
     // finished with the SplitMix64 mixer.  Not cryptographic: two different
     // planes collide with probability ~2^-64.
     constexpr std::uint64_t kMul = 0x9E3779B97F4A7C15ull;
-    std::uint64_t h[4] = {0x243F6A8885A308D3ull, 0x13198A2E03707344ull, 0xA4093822299F31D0ull,
-                          0x082EFA98EC4E6C89ull};
+    std::uint64_t h[4] = {0x243F6A8885A308D3ull, 0x13198A2E03707344ull, 0xA4093822299F31D0ull, 0x082EFA98EC4E6C89ull};
     auto step = [&](std::uint64_t& s, double v) {
         std::uint64_t b;
         std::memcpy(&b, &v, sizeof b);
@@ -34,8 +33,7 @@ std::uint64_t plane_hash(const cv::Mat_<double>& m)
         }
         for (; c < m.cols; ++c) step(h[c & 3], p[c]);
     }
-    std::uint64_t z = static_cast<std::uint64_t>(m.rows) * 0x100000001B3ull ^
-                      static_cast<std::uint64_t>(m.cols);
+    std::uint64_t z = static_cast<std::uint64_t>(m.rows) * 0x100000001B3ull ^ static_cast<std::uint64_t>(m.cols);
     for (auto v : h) {
         z ^= v + 0x9E3779B97F4A7C15ull + (z << 6) + (z >> 2);
         z += 0x9E3779B97F4A7C15ull;
@@ -51,10 +49,8 @@ RcRedistributor::RcRedistributor(int width, int height, double r_on_ohm, double 
 {
     if (!(r_on_ohm > 0.0) || !std::isfinite(r_on_ohm))
         throw std::invalid_argument("RcRedistributor: r_on must be > 0 Ohm");
-    if (!(c_a_f > 0.0) || !std::isfinite(c_a_f))
-        throw std::invalid_argument("RcRedistributor: c_a must be > 0 F");
-    tau_slow_s_ = basis_.lambda_min() > 0.0 ? rc_s_ / basis_.lambda_min()
-                                            : std::numeric_limits<double>::infinity();
+    if (!(c_a_f > 0.0) || !std::isfinite(c_a_f)) throw std::invalid_argument("RcRedistributor: c_a must be > 0 F");
+    tau_slow_s_ = basis_.lambda_min() > 0.0 ? rc_s_ / basis_.lambda_min() : std::numeric_limits<double>::infinity();
 }
 
 void RcRedistributor::set_duration(double t_s)
@@ -78,8 +74,7 @@ void RcRedistributor::set_duration(double t_s)
 void RcRedistributor::update_slew(const cv::Mat_<double>& slew)
 {
     const std::uint64_t h = plane_hash(slew);
-    if (slew_valid_ && h == slew_hash_ && slew.rows == slew_rows_ && slew.cols == slew_cols_)
-        return;
+    if (slew_valid_ && h == slew_hash_ && slew.rows == slew_rows_ && slew.cols == slew_cols_) return;
     slew_hash_ = h;
     slew_rows_ = slew.rows;
     slew_cols_ = slew.cols;
@@ -94,8 +89,7 @@ void RcRedistributor::update_slew(const cv::Mat_<double>& slew)
             sum += p[c];
         }
     }
-    if (!std::isfinite(sum))
-        throw std::invalid_argument("RcRedistributor::apply: slew plane has non-finite values");
+    if (!std::isfinite(sum)) throw std::invalid_argument("RcRedistributor::apply: slew plane has non-finite values");
     slew_mean_ = sum / (static_cast<double>(slew.rows) * slew.cols);
     slew_max_ = std::max(std::abs(mn), std::abs(mx));
     slew_zero_ = (mn == 0.0 && mx == 0.0);
@@ -105,9 +99,7 @@ void RcRedistributor::update_slew(const cv::Mat_<double>& slew)
     }
     basis_.forward(slew, slew_over_lambda_);
     slew_mode0_ = slew_over_lambda_(0, 0);
-    basis_.for_each_slot(slew_over_lambda_, [](double& v, double lambda) {
-        v = lambda > 0.0 ? v / lambda : 0.0;
-    });
+    basis_.for_each_slot(slew_over_lambda_, [](double& v, double lambda) { v = lambda > 0.0 ? v / lambda : 0.0; });
 }
 
 void RcRedistributor::ensure_pattern()
@@ -117,8 +109,7 @@ void RcRedistributor::ensure_pattern()
     pattern_valid_ = true;
 }
 
-void RcRedistributor::clip(cv::Mat_<double>& va, double v0_min, double gain, double t_s,
-                           double a_max)
+void RcRedistributor::clip(cv::Mat_<double>& va, double v0_min, double gain, double t_s, double a_max)
 {
     last_clip_bound_v_ = 0.0;
     if (!(floor_v_ > -std::numeric_limits<double>::infinity())) return;
@@ -134,21 +125,19 @@ void RcRedistributor::clip(cv::Mat_<double>& va, double v0_min, double gain, dou
     if (v0_min - g * t_s * a_max <= floor_v_) last_clip_bound_v_ = g * t_s * a_max;
 }
 
-void RcRedistributor::check_args(const cv::Mat_<double>& va, const cv::Mat_<double>& slew,
-                                 double gain) const
+void RcRedistributor::check_args(const cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain) const
 {
     const int w = basis_.width(), h = basis_.height();
     if (va.rows != h || va.cols != w)
-        throw std::invalid_argument("RcRedistributor::apply: va plane is " +
-                                    std::to_string(va.cols) + "x" + std::to_string(va.rows) +
-                                    ", expected " + std::to_string(w) + "x" + std::to_string(h));
+        throw std::invalid_argument("RcRedistributor::apply: va plane is " + std::to_string(va.cols) + "x" +
+                                    std::to_string(va.rows) + ", expected " + std::to_string(w) + "x" +
+                                    std::to_string(h));
     if (!slew.empty() && (slew.rows != h || slew.cols != w))
         throw std::invalid_argument("RcRedistributor::apply: slew plane size differs from va");
     if (!std::isfinite(gain)) throw std::invalid_argument("RcRedistributor::apply: gain not finite");
 }
 
-double RcRedistributor::transient_norm2(const cv::Mat_<double>& va, double gain, bool have_slew,
-                                        double& mean) const
+double RcRedistributor::transient_norm2(const cv::Mat_<double>& va, double gain, bool have_slew, double& mean) const
 {
     // ‖u‖₂ with u = va − mean + g·RC·pattern, from sums around a reference
     // value (va(0,0)) so a nearly flat field keeps its digits.
@@ -170,8 +159,7 @@ double RcRedistributor::transient_norm2(const cv::Mat_<double>& va, double gain,
     return std::sqrt(std::max(s2 - s1 * s1 / n, 0.0));
 }
 
-double RcRedistributor::settle_time_s(const cv::Mat_<double>& va, const cv::Mat_<double>& slew,
-                                      double gain)
+double RcRedistributor::settle_time_s(const cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain)
 {
     check_args(va, slew, gain);
     if (!(basis_.lambda_min() > 0.0)) return 0.0;  // 1x1: no mode to decay
@@ -200,8 +188,7 @@ double RcRedistributor::quasi_static_amplitude_v(const cv::Mat_<double>& slew, d
     return std::abs(gain) * rc_s_ * std::max(std::abs(mn), std::abs(mx));
 }
 
-void RcRedistributor::apply(cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain,
-                            double duration_s)
+void RcRedistributor::apply(cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain, double duration_s)
 {
     const int w = basis_.width(), h = basis_.height();
     check_args(va, slew, gain);

@@ -59,16 +59,14 @@ public:
     // Advances va_v (H×W, V) over one pulse of duration_s with every switch
     // closed; node i also discharges at gain·slew_v_per_s(i) (V/s; an empty
     // Mat means no photocurrent).  duration_s ≥ 0 (0 leaves va unchanged).
-    void apply(cv::Mat_<double>& va_v, const cv::Mat_<double>& slew_v_per_s, double gain,
-               double duration_s);
+    void apply(cv::Mat_<double>& va_v, const cv::Mat_<double>& slew_v_per_s, double gain, double duration_s);
 
     // Pulse length after which every transient of a pulse starting from va_v
     // (with the same slew plane and gain) is below kCheapResidualV at every
     // node: τ_slow·ln(‖u‖₂/1e-12 V), u = va − its long-pulse limit at t = 0
     // (0 when already below).  apply() over at least this duration takes the
     // cheap path.  Same argument checks as apply().
-    double settle_time_s(const cv::Mat_<double>& va_v, const cv::Mat_<double>& slew_v_per_s,
-                         double gain);
+    double settle_time_s(const cv::Mat_<double>& va_v, const cv::Mat_<double>& slew_v_per_s, double gain);
     // Amplitude max_i |g·RC·(L⁺a)_i| (V) of the quasi-static pattern that
     // non-uniform slews hold up across the closed switches (0 without slews).
     double quasi_static_amplitude_v(const cv::Mat_<double>& slew_v_per_s, double gain);

@@ -13,8 +13,8 @@
 namespace sehdr::rc {
 
 struct StepTest {
-    int width = 320, height = 240;            // Va nodes (array.width, array.height), each >= 2
-    double r_on_ohm = 10e3, c_a_f = 20e-15;   // switches.r_on (Ohm), pixel.c_a (F), both > 0
+    int width = 320, height = 240;           // Va nodes (array.width, array.height), each >= 2
+    double r_on_ohm = 10e3, c_a_f = 20e-15;  // switches.r_on (Ohm), pixel.c_a (F), both > 0
 };
 
 struct RedistributionResult {

@@ -38,8 +38,7 @@ void column_adc::readout_thread()
             socket->b_transport(gp, delay);
             if (gp.is_response_error())
                 SC_REPORT_ERROR("sehdr/column_adc",
-                                fmt::format("row {} refused by the FPGA: {}", r, gp.get_response_string())
-                                    .c_str());
+                                fmt::format("row {} refused by the FPGA: {}", r, gp.get_response_string()).c_str());
             sc_core::wait(delay);
         }
     }

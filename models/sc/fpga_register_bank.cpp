@@ -88,21 +88,19 @@ std::string RegisterBank::range_text(const RegisterInfo& r)
 
 std::string RegisterBank::map_markdown()
 {
-    std::string out =
-        "| offset | name | access | reset | unit | range | description |\n"
-        "|---|---|---|---|---|---|---|\n";
+    std::string out = "| offset | name | access | reset | unit | range | description |\n"
+                      "|---|---|---|---|---|---|---|\n";
     for (const auto& r : map()) {
         const bool decimal = std::string(r.unit) == "ns" || std::string(r.unit) == "frames";
         std::string reset = decimal ? fmt::format("{}", r.reset) : fmt::format("0x{:08X}", r.reset);
         if (r.reset_from_settings) reset += " (settings)";
-        out += fmt::format("| 0x{:02X} | `{}` | {} | {} | {} | {} | {} |\n", r.offset, r.name,
-                           to_string(r.access), reset, r.unit, range_text(r), r.description);
+        out += fmt::format("| 0x{:02X} | `{}` | {} | {} | {} | {} | {} |\n", r.offset, r.name, to_string(r.access),
+                           reset, r.unit, range_text(r), r.description);
     }
     return out;
 }
 
-std::vector<std::string> RegisterBank::consistency_problems(const FrameSettings& s,
-                                                            std::uint64_t readout_time_ps)
+std::vector<std::string> RegisterBank::consistency_problems(const FrameSettings& s, std::uint64_t readout_time_ps)
 {
     std::vector<std::string> p;
     if (s.t_max_ps == 0) p.emplace_back("T_MAX_NS = 0 ns (must be > 0)");
@@ -111,9 +109,8 @@ std::vector<std::string> RegisterBank::consistency_problems(const FrameSettings&
         p.push_back(fmt::format("PULSE_WIDTH_NS = {} is not < T_ADJ_NS = {} (required when T_ADJ_NS > 0)",
                                 ns_text(s.pulse_width_ps), ns_text(s.t_adj_ps)));
     if (s.t_max_ps + readout_time_ps > s.frame_period_ps)
-        p.push_back(fmt::format("T_MAX_NS = {} + readout time {} exceeds FRAME_PERIOD_NS = {}",
-                                ns_text(s.t_max_ps), ns_text(readout_time_ps),
-                                ns_text(s.frame_period_ps)));
+        p.push_back(fmt::format("T_MAX_NS = {} + readout time {} exceeds FRAME_PERIOD_NS = {}", ns_text(s.t_max_ps),
+                                ns_text(readout_time_ps), ns_text(s.frame_period_ps)));
     return p;
 }
 
@@ -126,12 +123,12 @@ RegisterBank::RegisterBank(const FrameSettings& reset_values, std::string name_f
         if (r.settings_ps == nullptr) continue;
         const std::uint64_t ps = reset_values.*r.settings_ps;
         if (ps % PS_PER_NS != 0)
-            throw std::invalid_argument(fmt::format("{}: reset value of {} = {} ps is not a whole number of ns",
-                                                    name_, settings_field_text(r), ps));
+            throw std::invalid_argument(fmt::format("{}: reset value of {} = {} ps is not a whole number of ns", name_,
+                                                    settings_field_text(r), ps));
         const std::uint64_t ns = ps / PS_PER_NS;
         if (ns < r.min || ns > r.max)
-            throw std::invalid_argument(fmt::format("{}: reset value of {} = {} ns is outside {} .. {} ns",
-                                                    name_, settings_field_text(r), ns, r.min, r.max));
+            throw std::invalid_argument(fmt::format("{}: reset value of {} = {} ns is outside {} .. {} ns", name_,
+                                                    settings_field_text(r), ns, r.min, r.max));
     }
     const auto problems = consistency_problems(reset_values, 0);
     if (!problems.empty()) {
@@ -157,8 +154,8 @@ void RegisterBank::refuse(tlm::tlm_generic_payload& gp, tlm::tlm_response_status
     // only shown at verbosity SC_HIGH or above (a designer chasing a bus problem).
     SC_REPORT_INFO_VERB("sehdr/fpga/bus",
                         fmt::format("{}: {} at 0x{:X} (length {}) refused with {}: {}", name_,
-                                    command_text(gp.get_command()), gp.get_address(),
-                                    gp.get_data_length(), gp.get_response_string(), why)
+                                    command_text(gp.get_command()), gp.get_address(), gp.get_data_length(),
+                                    gp.get_response_string(), why)
                             .c_str(),
                         sc_core::SC_HIGH);
 }
@@ -176,8 +173,7 @@ sc_core::sc_time RegisterBank::transport(tlm::tlm_generic_payload& gp)
     }
     // 2. address: must be the offset of a register
     const sc_dt::uint64 addr = gp.get_address();
-    const RegisterInfo* info =
-        addr < reg::MAP_SIZE ? find(static_cast<std::uint32_t>(addr)) : nullptr;
+    const RegisterInfo* info = addr < reg::MAP_SIZE ? find(static_cast<std::uint32_t>(addr)) : nullptr;
     if (!info) {
         refuse(gp, TLM_ADDRESS_ERROR_RESPONSE,
                addr < reg::MAP_SIZE ? "address not 4-byte aligned" : "address outside the register map");
@@ -239,11 +235,10 @@ sc_core::sc_time RegisterBank::transport(tlm::tlm_generic_payload& gp)
             info->is_bitfield
                 ? fmt::format("{}: write of 0x{:08X} to {} (0x{:02X}) refused: sets reserved bits 0x{:08X} "
                               "(writable 0x{:08X}); {} keeps 0x{:08X}",
-                              name_, v, info->name, off, v & ~info->max, info->max, info->name,
-                              info->read(s_))
-                : fmt::format("{}: write of {} {} to {} (0x{:02X}) refused: outside {} .. {} {}; {} keeps {}",
-                              name_, v, info->unit, info->name, off, info->min, info->max, info->unit,
-                              info->name, info->read(s_));
+                              name_, v, info->name, off, v & ~info->max, info->max, info->name, info->read(s_))
+                : fmt::format("{}: write of {} {} to {} (0x{:02X}) refused: outside {} .. {} {}; {} keeps {}", name_, v,
+                              info->unit, info->name, off, info->min, info->max, info->unit, info->name,
+                              info->read(s_));
         SC_REPORT_WARNING("sehdr/fpga/range", msg.c_str());
         return access_latency();
     }
@@ -261,8 +256,7 @@ unsigned int RegisterBank::transport_dbg(tlm::tlm_generic_payload& gp) const
     unsigned char* data = gp.get_data_ptr();
     const sc_dt::uint64 addr = gp.get_address();
     if (!data || addr >= reg::MAP_SIZE) return 0;
-    const auto n = static_cast<unsigned int>(
-        std::min<sc_dt::uint64>(gp.get_data_length(), reg::MAP_SIZE - addr));
+    const auto n = static_cast<unsigned int>(std::min<sc_dt::uint64>(gp.get_data_length(), reg::MAP_SIZE - addr));
     for (unsigned int i = 0; i < n; ++i) {
         const auto a = static_cast<std::uint32_t>(addr + i);
         unsigned char word[4];
@@ -292,11 +286,11 @@ FrameSettings RegisterBank::latch_shadow(std::uint64_t readout_time_ps)
         return s_.shadow;
     }
     s_.err_consistency = true;
-    std::string msg = fmt::format(
-        "{}: frame-start latch refused inconsistent settings, the frame uses the previous shadow "
-        "(T_ADJ_NS = {}, T_MAX_NS = {}, PULSE_WIDTH_NS = {}, FRAME_PERIOD_NS = {}):",
-        name_, ns_text(s_.shadow.t_adj_ps), ns_text(s_.shadow.t_max_ps), ns_text(s_.shadow.pulse_width_ps),
-        ns_text(s_.shadow.frame_period_ps));
+    std::string msg =
+        fmt::format("{}: frame-start latch refused inconsistent settings, the frame uses the previous shadow "
+                    "(T_ADJ_NS = {}, T_MAX_NS = {}, PULSE_WIDTH_NS = {}, FRAME_PERIOD_NS = {}):",
+                    name_, ns_text(s_.shadow.t_adj_ps), ns_text(s_.shadow.t_max_ps), ns_text(s_.shadow.pulse_width_ps),
+                    ns_text(s_.shadow.frame_period_ps));
     for (const auto& q : problems) msg += " " + q + ";";
     msg.pop_back();
     SC_REPORT_WARNING("sehdr/fpga/consistency", msg.c_str());

@@ -30,8 +30,8 @@ namespace sehdr::fpga {
 // board is reported in its ref. [15]): USB 2.0 high-speed bulk transfers, about 35 MB/s
 // sustained, about 1 ms per transaction through the host driver stack. See the doc.
 struct HostLinkParams {
-    std::uint64_t latency_ps = 1'000'000'000;   // 1 ms per transaction, each direction
-    double bandwidth_bytes_per_s = 35.0e6;      // sustained payload bandwidth
+    std::uint64_t latency_ps = 1'000'000'000;  // 1 ms per transaction, each direction
+    double bandwidth_bytes_per_s = 35.0e6;     // sustained payload bandwidth
     // latency + bytes / bandwidth, rounded up to whole ps.
     sc_core::sc_time transfer_time(std::uint64_t bytes) const;
 };
@@ -69,17 +69,17 @@ public:
     const FrameSettings& shadow() const { return s_.shadow; }
     const FrameSettings& live() const { return s_.live; }
 
-    void frame_started();                         // STATUS.BUSY = 1
+    void frame_started();                          // STATUS.BUSY = 1
     void frame_done(std::uint64_t t_adj_used_ps);  // BUSY = 0, FRAME_COUNT++, LAST_T_ADJ, IRQ FRAME_DONE
-    bool irq_pending() const;                     // IRQ_STATUS.FRAME_DONE && CTRL.IRQ_EN
-    bool running() const;                         // CTRL.RUN
+    bool irq_pending() const;                      // IRQ_STATUS.FRAME_DONE && CTRL.IRQ_EN
+    bool running() const;                          // CTRL.RUN
     bool busy() const { return s_.busy; }
 
     // ---- observation (VCD, tests, host-side debug) ----
     std::uint64_t write_count() const { return write_count_; }      // applied bus writes
     std::uint64_t refused_count() const { return refused_count_; }  // accesses answered with an error
     std::uint64_t latch_count() const { return latch_count_; }      // successful shadow latches
-    std::uint64_t frame_count() const { return s_.frame_count; }      // FRAME_COUNT without 32-bit wrap
+    std::uint64_t frame_count() const { return s_.frame_count; }    // FRAME_COUNT without 32-bit wrap
     // Current value of the register at `offset` as a bus read would return it (no side
     // effects). Precondition: offset is a mapped, 4-byte aligned offset (else std::out_of_range).
     std::uint32_t peek(std::uint32_t offset) const;
@@ -94,8 +94,7 @@ public:
     static std::string range_text(const RegisterInfo& r);
     // Cross-register problems of `s` for a frame whose readout takes readout_time_ps; empty
     // when consistent. Each entry names the registers and values involved.
-    static std::vector<std::string> consistency_problems(const FrameSettings& s,
-                                                         std::uint64_t readout_time_ps);
+    static std::vector<std::string> consistency_problems(const FrameSettings& s, std::uint64_t readout_time_ps);
 
 private:
     void refuse(tlm::tlm_generic_payload& gp, tlm::tlm_response_status st, const char* why);

@@ -9,8 +9,8 @@ namespace sehdr::sc {
 
 using sc_core::sc_time;
 
-fpga_sequencer::fpga_sequencer(sc_core::sc_module_name nm, const fpga::FrameSettings& reset_values,
-                               int w, int h, int b, sc_time t_rst, sc_time t_row)
+fpga_sequencer::fpga_sequencer(sc_core::sc_module_name nm, const fpga::FrameSettings& reset_values, int w, int h, int b,
+                               sc_time t_rst, sc_time t_row)
     : sc_core::sc_module(nm),
       rst("rst"),
       gl_en("gl_en"),
@@ -215,10 +215,9 @@ void fpga_sequencer::grabber()
             host->b_transport(gp, delay);
         }
         if (gp.is_response_error())
-            SC_REPORT_ERROR("sehdr/fpga/host_link",
-                            fmt::format("frame {} refused by the host: {}", info.frame,
-                                        gp.get_response_string())
-                                .c_str());
+            SC_REPORT_ERROR(
+                "sehdr/fpga/host_link",
+                fmt::format("frame {} refused by the host: {}", info.frame, gp.get_response_string()).c_str());
         sc_core::wait(delay);  // the link is busy until the frame is across
         ++frames_sent_;
     }

@@ -52,9 +52,8 @@ const std::vector<std::pair<int, std::string>>& tuner_event_codes()
 {
     // 0: before the first decision; 99: an event of a policy not listed here.
     static const std::vector<std::pair<int, std::string>> t{
-        {0, "none"},      {1, "improve"}, {2, "stop"},     {3, "restart"}, {4, "pending"},
-        {5, "lock_hold"}, {6, "cap"},     {7, "cap_stop"}, {8, "fixed"},   {9, "worse"},
-        {99, "other"}};
+        {0, "none"}, {1, "improve"},  {2, "stop"},  {3, "restart"}, {4, "pending"}, {5, "lock_hold"},
+        {6, "cap"},  {7, "cap_stop"}, {8, "fixed"}, {9, "worse"},   {99, "other"}};
     return t;
 }
 
@@ -114,8 +113,7 @@ void host_tuner::access(tlm::tlm_command cmd, std::uint32_t offset, std::uint32_
     if (gp.is_response_error())
         SC_REPORT_ERROR("sehdr/host/register_access",
                         fmt::format("{} of register 0x{:02x} failed: {}",
-                                    cmd == tlm::TLM_WRITE_COMMAND ? "write" : "read", offset,
-                                    gp.get_response_string())
+                                    cmd == tlm::TLM_WRITE_COMMAND ? "write" : "read", offset, gp.get_response_string())
                             .c_str());
     sc_core::wait(delay);
     if (cmd == tlm::TLM_READ_COMMAND) std::memcpy(&value, data, 4);
@@ -142,8 +140,8 @@ void host_tuner::run()
     write_register(fpga::reg::T_ADJ_NS, first_ns, link_latency);
     // Read-modify-write: keep whatever else CTRL holds (e.g. the linear test mode).
     const std::uint32_t ctrl = read_register(fpga::reg::CTRL, link_latency);
-    write_register(fpga::reg::CTRL, (ctrl & ~fpga::bits::CTRL_CLEAR_ERR) | fpga::bits::CTRL_RUN | fpga::bits::CTRL_IRQ_EN,
-                   link_latency);
+    write_register(fpga::reg::CTRL,
+                   (ctrl & ~fpga::bits::CTRL_CLEAR_ERR) | fpga::bits::CTRL_RUN | fpga::bits::CTRL_IRQ_EN, link_latency);
     for (;;) {
         while (queue_.empty() || queue_.front().arrival > sc_core::sc_time_stamp()) sc_core::wait(arrived_);
         Pending p = std::move(queue_.front());

@@ -36,8 +36,8 @@ struct TunedFrame {
 
 class host_tuner : public sc_core::sc_module {
 public:
-    tlm_utils::simple_target_socket<host_tuner> frames;      // from the FPGA
-    tlm_utils::simple_initiator_socket<host_tuner> regs;     // to the FPGA registers
+    tlm_utils::simple_target_socket<host_tuner> frames;   // from the FPGA
+    tlm_utils::simple_initiator_socket<host_tuner> regs;  // to the FPGA registers
     sc_core::sc_in<bool> frame_irq;
 
     // Properties.
@@ -64,8 +64,7 @@ public:
 private:
     void frames_b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
     void run();
-    void access(tlm::tlm_command cmd, std::uint32_t offset, std::uint32_t& value,
-                sc_core::sc_time delay);
+    void access(tlm::tlm_command cmd, std::uint32_t offset, std::uint32_t& value, sc_core::sc_time delay);
 
     std::unique_ptr<tuner::MetricsEngine> metrics_;
     std::unique_ptr<tuner::Policy> policy_;
@@ -81,8 +80,8 @@ private:
     std::int64_t writes_ = 0;
     sc_core::sc_signal<double> sig_t_adj_s_, sig_corr_;
     sc_core::sc_signal<std::int64_t> sig_sat_;
-    sc_core::sc_signal<int> sig_phase_;  // 0 fixed, 1 tuning, 2 locked
-    sc_core::sc_signal<int> sig_event_;  // tuner_event_codes()
+    sc_core::sc_signal<int> sig_phase_;               // 0 fixed, 1 tuning, 2 locked
+    sc_core::sc_signal<int> sig_event_;               // tuner_event_codes()
     sc_core::sc_signal<std::int64_t> sig_decisions_;  // one per frame: repeated events stay visible
 };
 

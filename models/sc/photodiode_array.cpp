@@ -9,8 +9,7 @@ namespace sehdr::sc {
 
 using kernels::Segment;
 
-photodiode_array::photodiode_array(sc_core::sc_module_name nm, int width, int height)
-    : sc_core::sc_module(nm)
+photodiode_array::photodiode_array(sc_core::sc_module_name nm, int width, int height) : sc_core::sc_module(nm)
 {
     set_architecture(std::make_shared<pixel::PaperPixel>(width, height));
 }
@@ -28,8 +27,8 @@ void photodiode_array::set_architecture(std::shared_ptr<const pixel::PixelArchit
     last_i_data_ = nullptr;
 }
 
-void photodiode_array::begin_frame(const stimuli::FrameStimulus& stim, double window_end_s,
-                                   bool keep_va_plane, const kernels::FrameEffects& fx)
+void photodiode_array::begin_frame(const stimuli::FrameStimulus& stim, double window_end_s, bool keep_va_plane,
+                                   const kernels::FrameEffects& fx)
 {
     if (stim.photocurrent_a.rows != height() || stim.photocurrent_a.cols != width())
         SC_REPORT_ERROR("sehdr/photodiode_array", "stimulus plane size differs from the array");
@@ -52,8 +51,8 @@ void photodiode_array::begin_frame(const stimuli::FrameStimulus& stim, double wi
     // The small photodiode's slew per unit of node current, per node:
     // a_i = I_node,i * k_a,i; k_a folds in its own dark current and ratio.
     if (per_pixel_a && (!fx.small_ratio_gain.empty() || !fx.dark_a_a.empty() || !fx.c_a_f.empty())) {
-        const cv::Mat_<double> light =
-            A.node_current(fx.prnu_gain.empty() ? stim.photocurrent_a : cv::Mat_<double>(stim.photocurrent_a.mul(fx.prnu_gain)));
+        const cv::Mat_<double> light = A.node_current(
+            fx.prnu_gain.empty() ? stim.photocurrent_a : cv::Mat_<double>(stim.photocurrent_a.mul(fx.prnu_gain)));
         planes_.k_a.create(H, W);
         planes_.c_a_f.create(H, W);
         for (int y = 0; y < H; ++y)
@@ -130,10 +129,8 @@ void photodiode_array::open(Segment::Kind kind, double t_s, double v0, bool jump
 
 double photodiode_array::common_v(double t_s) const
 {
-    if (!connected_ || open_kind_ != Segment::Kind::common)
-        return std::numeric_limits<double>::quiet_NaN();
-    return kernels::ramp_v(open_v0_, gain_at(open_t0_) * mean_slew_a_, t_s - open_t0_,
-                           params.electrical.va_floor_v);
+    if (!connected_ || open_kind_ != Segment::Kind::common) return std::numeric_limits<double>::quiet_NaN();
+    return kernels::ramp_v(open_v0_, gain_at(open_t0_) * mean_slew_a_, t_s - open_t0_, params.electrical.va_floor_v);
 }
 
 kernels::Segment photodiode_array::open_segment(double t_s) const
@@ -225,8 +222,10 @@ double photodiode_array::connect(double t_s)
     // Every buffer now sees the mean (uniform threshold: each re-decides on it).
     const double h = 0.5 * params.electrical.hysteresis_v;
     const std::int64_t n = std::int64_t(planes_.width()) * planes_.height();
-    if (mean > params.vth_uniform_v + h) count_buffers(n);
-    else if (mean < params.vth_uniform_v - h) count_buffers(0);
+    if (mean > params.vth_uniform_v + h)
+        count_buffers(n);
+    else if (mean < params.vth_uniform_v - h)
+        count_buffers(0);
     start_uniform_ = true;
     start_v_ = mean;
     start_jump_ = false;
@@ -308,7 +307,8 @@ void photodiode_array::end_rc_transient(double t_end_s)
     const double d = t_end_s - rc_t0_;
     planes_.va_v.copyTo(va_end_);
     if (d > 0) rc_->apply_closed(va_end_, slew_plane(), rc_gain_, d);
-    act_.sharing_loss_j += energy::rc_dissipation_j(planes_.va_v, va_end_, params.electrical.c_a_f, slew_plane(), rc_gain_, d);
+    act_.sharing_loss_j +=
+        energy::rc_dissipation_j(planes_.va_v, va_end_, params.electrical.c_a_f, slew_plane(), rc_gain_, d);
     last_transient_s_ = d;
     close_open(t_end_s);
     const auto r = flush(true, &va_end_);

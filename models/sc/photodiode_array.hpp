@@ -7,9 +7,9 @@
 #pragma once
 
 #include "kernels/derived_params.hpp"
+#include "kernels/frame_effects.hpp"
 #include "kernels/interval_update.hpp"
 #include "pixel/pixel_architecture.hpp"
-#include "kernels/frame_effects.hpp"
 #include "stimuli/stimulus.hpp"
 #include "switches/switch_model.hpp"
 
@@ -25,9 +25,9 @@ namespace sehdr::sc {
 // (models/energy): counted exactly at every pass, see docs/models/energy.md.
 struct PlaneActivity {
     std::int64_t pulses = 0;
-    double sharing_loss_j = 0;       // switch dissipation of every pulse (J)
-    std::int64_t buffer_toggles = 0; // changes of the enabled-buffer count between exact evaluations
-    double reset_charge_c = 0;       // charge the next reset restores on both nodes (C), set by finish()
+    double sharing_loss_j = 0;        // switch dissipation of every pulse (J)
+    std::int64_t buffer_toggles = 0;  // changes of the enabled-buffer count between exact evaluations
+    double reset_charge_c = 0;        // charge the next reset restores on both nodes (C), set by finish()
 };
 
 class photodiode_array : public sc_core::sc_module {
@@ -47,7 +47,7 @@ public:
     void set_architecture(std::shared_ptr<const pixel::PixelArchitecture> arch);
     const pixel::PixelArchitecture& architecture() const { return *arch_; }
 
-    int width() const { return arch_->pixel_width(); }   // pixel grid
+    int width() const { return arch_->pixel_width(); }  // pixel grid
     int height() const { return arch_->pixel_height(); }
 
     // RST falling edge: loads the frame's photocurrent and resets every node.
@@ -153,19 +153,19 @@ private:
     PlaneActivity act_;
     std::int64_t on_count_ = 0;  // enabled buffers at the last exact evaluation
     std::shared_ptr<const pixel::PixelArchitecture> arch_;
-    kernels::ArrayPlanes planes_;     // node grid (planes_.i_px_a: node current)
-    cv::Mat_<double> i_pix_;          // large photodiodes' effective current (A), pixel grid
-    kernels::ArrayPlanes pixel_view_; // pixel-grid view when the node grid differs
+    kernels::ArrayPlanes planes_;      // node grid (planes_.i_px_a: node current)
+    cv::Mat_<double> i_pix_;           // large photodiodes' effective current (A), pixel grid
+    kernels::ArrayPlanes pixel_view_;  // pixel-grid view when the node grid differs
     cv::Mat_<double> vpx_;
     std::vector<stimuli::GainSegment> gain_{{0.0, 1.0}};
     std::vector<kernels::Segment> pending_;
-    double k_a_ = 0;             // 1/(m*C_a)
-    double mean_slew_a_ = 0;     // V/s at gain 1
+    double k_a_ = 0;          // 1/(m*C_a)
+    double mean_slew_a_ = 0;  // V/s at gain 1
     const double* last_i_data_ = nullptr;
     // Open segment.
     kernels::Segment::Kind open_kind_ = kernels::Segment::Kind::separate;
     double open_t0_ = 0;
-    double open_v0_ = 0;          // common: node voltage at open_t0_
+    double open_v0_ = 0;  // common: node voltage at open_t0_
     bool open_jump_ = false;
     bool connected_ = false;
     // Start of the next pass.
@@ -177,10 +177,10 @@ private:
     std::int64_t passes_ = 0;
     // Finite RC.
     const switches::SwitchModel* rc_ = nullptr;  // switch_network's model, during an RC phase
-    bool rc_phase_ = false;     // an RC phase (GL_EN high, rc) is in progress
+    bool rc_phase_ = false;                      // an RC phase (GL_EN high, rc) is in progress
     double rc_t0_ = 0, rc_gain_ = 1, rc_settle_s_ = 0, last_transient_s_ = 0;
-    cv::Mat_<double> va_end_;   // Va at the end of the transient (solver output)
-    cv::Mat_<double> slew_;     // gain-1 slew plane a_i (V/s), built once per frame
+    cv::Mat_<double> va_end_;  // Va at the end of the transient (solver output)
+    cv::Mat_<double> slew_;    // gain-1 slew plane a_i (V/s), built once per frame
     bool slew_valid_ = false;
 };
 

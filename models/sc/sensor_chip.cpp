@@ -103,15 +103,15 @@ void sensor_chip::begin_frame()
     array.force_on = linear_;
     const auto stim = source_.frame(int(frame_), t_max_s_);
     const double window = derived_.window_end_s(t_max_s_);
-    array.begin_frame(stim, window, keep_va_plane || switches.finite(), effects_for_frame ? effects_for_frame(frame_) : kernels::FrameEffects{});
+    array.begin_frame(stim, window, keep_va_plane || switches.finite(),
+                      effects_for_frame ? effects_for_frame(frame_) : kernels::FrameEffects{});
     // Illumination breakpoints inside the frame.
     gain_times_.clear();
     for (const auto& g : array.gain_segments())
         if (g.t_start_s > 0 && g.t_start_s < t_max_s_) gain_times_.push_back(g.t_start_s);
     next_gain_ = 0;
     if (!gain_times_.empty())
-        gain_ev_.notify(t_int0_ + sc_core::sc_time(gain_times_[0], sc_core::SC_SEC) -
-                        sc_core::sc_time_stamp());
+        gain_ev_.notify(t_int0_ + sc_core::sc_time(gain_times_[0], sc_core::SC_SEC) - sc_core::sc_time_stamp());
     for (auto& p : probes_) {
         p.a = array.slew_a(p.nx, p.ny);
         p.b = array.slew_px(p.x, p.y);
@@ -180,7 +180,8 @@ void sensor_chip::control()
         settle_ev_.cancel();
         ++frames_done_;
         if (on_analog_frame)
-            on_analog_frame(AnalogFrame{frame_, vpx, array.pixel_planes(), derived_.electrical.buffer_delay_s, array.activity()});
+            on_analog_frame(
+                AnalogFrame{frame_, vpx, array.pixel_planes(), derived_.electrical.buffer_delay_s, array.activity()});
         adc.start_readout(vpx);
         for (std::size_t i = 0; i < probes_.size(); ++i) {
             // Integration has ended: both nodes are held until the next RST.
@@ -244,8 +245,8 @@ void sensor_chip::mirror_segment(const Segment& s)
 // segment, cut at t, is advanced with the pass's function; inside a finite-RC
 // transient the switch model gives Va only at its end, so the display holds
 // the buffer state (transient_va draws Va).
-void sensor_chip::live(const ProbeState& p, double t, double& va, double& vpx, bool& on, double& v0,
-                       double& slew, double& t0) const
+void sensor_chip::live(const ProbeState& p, double t, double& va, double& vpx, bool& on, double& v0, double& slew,
+                       double& t0) const
 {
     Segment s = array.open_segment(t);
     s.t1_s = std::max(s.t1_s, s.t0_s);
@@ -333,7 +334,8 @@ void sensor_chip::refresh_probes(bool schedule, const std::vector<Sample>* left)
         // the rail, its Vpx reaching the rail and the end of the integration window.
         if (slew > 0) {
             const double t_clip = t0 + (v0 - derived_.electrical.va_floor_v) / slew;
-            const double t_cross = t0 + kernels::fall_crossing_s(v0, slew, p.th.fall_v, derived_.electrical.va_floor_v) +
+            const double t_cross = t0 +
+                                   kernels::fall_crossing_s(v0, slew, p.th.fall_v, derived_.electrical.va_floor_v) +
                                    derived_.electrical.buffer_delay_s;
             for (double tb : {t_clip, t_cross})
                 if (tb > t && tb < t_max_s_) next = std::min(next, tb);
@@ -399,8 +401,7 @@ std::vector<sensor_chip::ProbeView> sensor_chip::probes() const
 {
     std::vector<ProbeView> out;
     for (const auto& p : probes_)
-        out.push_back({p.name, p.x, p.y, p.va_sig->exact(), p.vpx_sig->exact(), p.buf_sig->read(),
-                       p.breakpoints});
+        out.push_back({p.name, p.x, p.y, p.va_sig->exact(), p.vpx_sig->exact(), p.buf_sig->read(), p.breakpoints});
     return out;
 }
 

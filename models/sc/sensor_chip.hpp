@@ -34,7 +34,7 @@ struct AnalogFrame {
     const cv::Mat_<double>& vpx_v;
     const kernels::ArrayPlanes& planes;  // pixel grid: q_s / tint_s (s), va_v when kept
     double buffer_delay_s;
-    const PlaneActivity& activity;       // what the frame did (energy model)
+    const PlaneActivity& activity;  // what the frame did (energy model)
 };
 
 class sensor_chip : public sc_core::sc_module {
@@ -51,7 +51,7 @@ public:
     column_adc adc;
 
     // Properties.
-    bool keep_va_plane = false;  // store Va (dumps, rc)
+    bool keep_va_plane = false;      // store Va (dumps, rc)
     double vcd_sample_period_s = 0;  // display-rate probe samples; 0 = breakpoints only
     // Shown before the first RST: the nodes are unpowered (0 V), which also
     // gives a viewer's whole-dump scale of every Va/Vpx trace 0 .. Vrst.
@@ -61,8 +61,7 @@ public:
     int rc_transient_samples = 0;
 
     SC_HAS_PROCESS(sensor_chip);
-    sensor_chip(sc_core::sc_module_name nm, const config::CoreConfig& cfg,
-                const stimuli::StimulusSource& source);
+    sensor_chip(sc_core::sc_module_name nm, const config::CoreConfig& cfg, const stimuli::StimulusSource& source);
 
     void add_probe(const std::string& name, int x, int y);
     void trace(sc_core::sc_trace_file* tf) const;
@@ -92,15 +91,15 @@ public:
 private:
     struct ProbeState {
         std::string name;
-        int x, y;                 // pixel (large photodiode)
-        int nx = 0, ny = 0;       // its Va node (pixel architecture)
-        double a, b;              // slews at gain 1 (V/s): its node's Va, its own Vpx
+        int x, y;            // pixel (large photodiode)
+        int nx = 0, ny = 0;  // its Va node (pixel architecture)
+        double a, b;         // slews at gain 1 (V/s): its node's Va, its own Vpx
         kernels::Thresholds th;
         // State at the end of the last closed segment (mirrors the plane pass).
         bool on;
         double v, q;
         std::int64_t breakpoints = 0;
-        double va_held = 0, vpx_held = 0;  // last exact values, for display samples between frames
+        double va_held = 0, vpx_held = 0;                   // last exact values, for display samples between frames
         sc_core::sc_time jump_at = sc_core::sc_max_time();  // tick holding a jump's left limit
         analog_trace* va_sig;
         analog_trace* vpx_sig;
@@ -123,8 +122,8 @@ private:
     void post_jump();
     void rc_sample();
     double transient_va(const ProbeState& p, double t) const;
-    void live(const ProbeState& p, double t, double& va, double& vpx, bool& on, double& v0,
-              double& slew, double& t0) const;
+    void live(const ProbeState& p, double t, double& va, double& vpx, bool& on, double& v0, double& slew,
+              double& t0) const;
 
     const config::CoreConfig& cfg_;
     const kernels::DerivedParams derived_;  // built once from cfg_ (config::derive)

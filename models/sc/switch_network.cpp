@@ -4,8 +4,7 @@ namespace sehdr::sc {
 
 switch_network::switch_network(sc_core::sc_module_name nm, photodiode_array& array)
     : sc_core::sc_module(nm), array_(array), model_(std::make_unique<switches::IdealSwitches>())
-{
-}
+{}
 
 void switch_network::set_model(std::unique_ptr<switches::SwitchModel> m)
 {

@@ -18,8 +18,7 @@ public:
     }
     Kind kind() const override { return Kind::rc; }
     bool finite() const override { return true; }
-    void apply_closed(cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain,
-                      double duration_s) const override
+    void apply_closed(cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain, double duration_s) const override
     {
         solver_->apply(va, slew, gain, duration_s);
     }

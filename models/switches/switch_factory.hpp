@@ -18,7 +18,6 @@ struct NodeGrid {
 };
 
 // `mismatch`: mismatch.enabled (R_on and C_a mismatch need the iterative solver).
-std::unique_ptr<SwitchModel> make_switch_model(Kind kind, const NodeGrid& grid, const rc::RcConfig& rc,
-                                               bool mismatch);
+std::unique_ptr<SwitchModel> make_switch_model(Kind kind, const NodeGrid& grid, const rc::RcConfig& rc, bool mismatch);
 
 }  // namespace sehdr::switches

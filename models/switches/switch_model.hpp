@@ -32,14 +32,12 @@ public:
     virtual void apply_closed(cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain,
                               double duration_s) const = 0;
     // Duration after which every transient from va is below 1e-12 V (s).
-    virtual double settle_time_s(const cv::Mat_<double>& va, const cv::Mat_<double>& slew,
-                                 double gain) const = 0;
+    virtual double settle_time_s(const cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain) const = 0;
     // Open switches: whether the model changes Va between pulses, and how.
     virtual bool acts_when_open() const { return false; }
     virtual void apply_open(cv::Mat_<double>& /*va*/, const cv::Mat_<double>& /*slew*/, double /*gain*/,
                             double /*duration_s*/) const
-    {
-    }
+    {}
 };
 
 // Ideal switches.

@@ -10,8 +10,7 @@ namespace {
 constexpr double k_inf = std::numeric_limits<double>::infinity();
 }
 
-DynamicStepPolicy::DynamicStepPolicy(const TunerConfig& cfg, std::int64_t pixel_count,
-                                     double t_max_s)
+DynamicStepPolicy::DynamicStepPolicy(const TunerConfig& cfg, std::int64_t pixel_count, double t_max_s)
     : SearchPolicy(cfg, pixel_count, t_max_s)
 {
     reset();
@@ -32,8 +31,7 @@ bool DynamicStepPolicy::done(int dir) const
     // A small relative margin so that a bound exactly ΔT_adj away (after
     // rounding of the probe values) counts as reached.
     const double eps = 1e-9 * dt_s_;
-    if (dir > 0)
-        return best_t_s_ >= t_max_s_ || hi_s_ - best_t_s_ <= dt_s_ + eps;
+    if (dir > 0) return best_t_s_ >= t_max_s_ || hi_s_ - best_t_s_ <= dt_s_ + eps;
     return best_t_s_ <= 0.0 || best_t_s_ - lo_s_ <= dt_s_ + eps;
 }
 
@@ -69,12 +67,16 @@ bool DynamicStepPolicy::next_probe(double t_s, bool improved)
     }
     if (improved) {
         // The previous best is behind us and worse.
-        if (dir_ > 0) lo_s_ = std::max(lo_s_, from_s_);
-        else hi_s_ = std::min(hi_s_, from_s_);
+        if (dir_ > 0)
+            lo_s_ = std::max(lo_s_, from_s_);
+        else
+            hi_s_ = std::min(hi_s_, from_s_);
         step_s_ *= 2.0;
     } else {
-        if (dir_ > 0) hi_s_ = std::min(hi_s_, t_s);
-        else lo_s_ = std::max(lo_s_, t_s);
+        if (dir_ > 0)
+            hi_s_ = std::min(hi_s_, t_s);
+        else
+            lo_s_ = std::max(lo_s_, t_s);
         step_s_ *= 0.5;
     }
     return advance();

@@ -2,8 +2,7 @@
 
 namespace sehdr::tuner {
 
-FromPreviousPolicy::FromPreviousPolicy(const TunerConfig& cfg, std::int64_t pixel_count,
-                                       double t_max_s)
+FromPreviousPolicy::FromPreviousPolicy(const TunerConfig& cfg, std::int64_t pixel_count, double t_max_s)
     : SearchPolicy(cfg, pixel_count, t_max_s)
 {
     reset();

@@ -31,8 +31,7 @@ bool GoldenPolicy::golden_probe()
     // Tolerance: ΔT_adj, or 1/16 of the bracket's midpoint (T_adj matters on a
     // roughly logarithmic scale: the pulses come every T_adj).
     if (!(b_ - a_ > std::max(dt_s_, (a_ + b_) / 16.0))) return false;
-    const double x = (b_ - m_ >= m_ - a_) ? m_ + k_golden * (b_ - m_)
-                                          : m_ - k_golden * (m_ - a_);
+    const double x = (b_ - m_ >= m_ - a_) ? m_ + k_golden * (b_ - m_) : m_ - k_golden * (m_ - a_);
     return probe(x);  // false when x coincides with m (degenerate bracket): done
 }
 

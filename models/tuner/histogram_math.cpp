@@ -10,8 +10,7 @@ namespace sehdr::tuner {
 
 HistView hist_view(const cv::Mat& hist)
 {
-    if (hist.type() != CV_32FC1)
-        throw std::invalid_argument("criterion: histogram must be CV_32FC1");
+    if (hist.type() != CV_32FC1) throw std::invalid_argument("criterion: histogram must be CV_32FC1");
     if (hist.dims != 2 || (hist.rows != 1 && hist.cols != 1) || !hist.isContinuous())
         throw std::invalid_argument("criterion: histogram must be a continuous 1xB or Bx1 array");
     HistView v;
@@ -33,12 +32,11 @@ void equalized_histogram(const float* h, int bins, float* out)
     while (first < bins && h[first] <= 0.0f) ++first;
     if (first == bins) return;
     // OpenCV works on integer counts; calcHist counts are integers stored as float.
-    const long long total = std::llround(
-        [&] {
-            double t = 0;
-            for (int j = 0; j < bins; ++j) t += h[j];
-            return t;
-        }());
+    const long long total = std::llround([&] {
+        double t = 0;
+        for (int j = 0; j < bins; ++j) t += h[j];
+        return t;
+    }());
     const long long h_first = std::llround(h[first]);
     if (h_first == total) {  // single-valued image: equalizeHist leaves it unchanged
         out[first] = h[first];

@@ -16,17 +16,14 @@ namespace {
 constexpr int k_grid_levels = 256;
 }  // namespace
 
-MetricsEngine::MetricsEngine(int adc_bits, int bins, std::unique_ptr<Criterion> criterion,
-                             int histogram_threads)
-    : bits_(adc_bits), bins_(bins), top_(0), threads_(histogram_threads), calc_bins_(0),
-      criterion_(std::move(criterion))
+MetricsEngine::MetricsEngine(int adc_bits, int bins, std::unique_ptr<Criterion> criterion, int histogram_threads)
+    : bits_(adc_bits), bins_(bins), top_(0), threads_(histogram_threads), calc_bins_(0), criterion_(std::move(criterion))
 {
     if (histogram_threads < 0 || histogram_threads > 256)
         throw config::ConfigError("tuner.histogram_threads: must be in [0, 256] (0 = auto), got " +
                                   std::to_string(histogram_threads));
     if (adc_bits < 1 || adc_bits > 16)
-        throw std::invalid_argument("MetricsEngine: adc_bits must be in [1, 16], got " +
-                                    std::to_string(adc_bits));
+        throw std::invalid_argument("MetricsEngine: adc_bits must be in [1, 16], got " + std::to_string(adc_bits));
     const int codes = 1 << adc_bits;
     if (bins == 0) bins_ = std::min(codes, k_grid_levels);
     if (bins_ < 2 || bins_ > codes || (bins_ & (bins_ - 1)) != 0)
@@ -51,7 +48,7 @@ MetricsEngine::MetricsEngine(int adc_bits, int bins, std::unique_ptr<Criterion> 
         for (int k = 0; k < codes; ++k) {
             const double u0 = (k - 0.5) * w, u1 = (k + 0.5) * w;
             int c = static_cast<int>(std::floor(u0 + 0.5));  // level holding u0
-            double f = 1.0;                                   // share of level c
+            double f = 1.0;                                  // share of level c
             if (k > 0 && k < top_ && u1 > c + 0.5) f = (c + 0.5 - u0) / w;
             if (k == 0) c = 0, f = 1.0;
             if (k == top_) c = k_grid_levels - 1, f = 1.0;
@@ -59,8 +56,7 @@ MetricsEngine::MetricsEngine(int adc_bits, int bins, std::unique_ptr<Criterion> 
             fold_frac_[static_cast<std::size_t>(k)] = static_cast<float>(f);
             // sat: the codes whose centre re-quantises to the top level,
             // round(255·k/top) = 255 (integers: 2·255·k + top >= 2·255·top).
-            if (sat_code_ == top_ && 2LL * (k_grid_levels - 1) * k + top_ >=
-                                         2LL * (k_grid_levels - 1) * top_)
+            if (sat_code_ == top_ && 2LL * (k_grid_levels - 1) * k + top_ >= 2LL * (k_grid_levels - 1) * top_)
                 sat_code_ = k;
         }
         calc_bins_ = codes;
@@ -100,10 +96,8 @@ void MetricsEngine::histogram_of(const cv::Mat& codes)
         cv::Range(0, bands),
         [&](const cv::Range& r) {
             for (int b = r.start; b < r.end; ++b) {
-                const cv::Mat band =
-                    codes.rowRange(codes.rows * b / bands, codes.rows * (b + 1) / bands);
-                cv::calcHist(&band, 1, channels, cv::noArray(), band_hist_[b], 1, sizes, ranges,
-                             true, false);
+                const cv::Mat band = codes.rowRange(codes.rows * b / bands, codes.rows * (b + 1) / bands);
+                cv::calcHist(&band, 1, channels, cv::noArray(), band_hist_[b], 1, sizes, ranges, true, false);
             }
         },
         bands);
@@ -155,8 +149,7 @@ void MetricsEngine::measure(const cv::Mat& codes, FrameMetrics& out)
     if (codes.empty()) throw std::invalid_argument("MetricsEngine: empty frame");
     if (codes.type() == CV_8UC1) {
         if (bits_ > 8)
-            throw std::invalid_argument("MetricsEngine: CV_8UC1 frame for a " +
-                                        std::to_string(bits_) + "-bit ADC");
+            throw std::invalid_argument("MetricsEngine: CV_8UC1 frame for a " + std::to_string(bits_) + "-bit ADC");
     } else if (codes.type() != CV_16UC1) {
         throw std::invalid_argument("MetricsEngine: frame must be CV_8UC1 or CV_16UC1");
     }
@@ -171,8 +164,7 @@ void MetricsEngine::measure(const cv::Mat& codes, FrameMetrics& out)
     const float* h = hist_.ptr<float>();
     // calcHist drops values outside the range silently; refuse instead.
     if (total != static_cast<double>(codes.total()))
-        throw std::out_of_range("MetricsEngine: " +
-                                std::to_string(static_cast<double>(codes.total()) - total) +
+        throw std::out_of_range("MetricsEngine: " + std::to_string(static_cast<double>(codes.total()) - total) +
                                 " pixel(s) above the top code " + std::to_string(top_));
 
     // One bin per code: the top bin is the saturated count; on the 8-bit grid
@@ -182,8 +174,7 @@ void MetricsEngine::measure(const cv::Mat& codes, FrameMetrics& out)
         for (int k = sat_code_; k <= top_; ++k) n += hc[k];
         out.sat_pixels = static_cast<std::int64_t>(n);
     } else {
-        out.sat_pixels = bins_ == top_ + 1 ? static_cast<std::int64_t>(h[bins_ - 1])
-                                           : count_saturated(codes);
+        out.sat_pixels = bins_ == top_ + 1 ? static_cast<std::int64_t>(h[bins_ - 1]) : count_saturated(codes);
     }
     out.corr = criterion_->evaluate(hist_);
     out.histogram.assign(h, h + bins_);

@@ -16,7 +16,7 @@ struct FrameMetrics {
     // up to 8 bits; above 8 bits the codes that re-quantise to the top 8-bit
     // level (bins = 0), or the top code itself (explicit bins).
     std::int64_t sat_pixels = 0;
-    double corr = 0.0;            // the configured criterion on the histogram
+    double corr = 0.0;  // the configured criterion on the histogram
     // B counts: bin j spans codes [j, j+1)·2^bits/B, or on the 8-bit decision
     // grid (bins = 0, adc_bits > 8) level j (fractional counts: see the ctor).
     std::vector<float> histogram;
@@ -36,8 +36,7 @@ public:
     // (cv::getNumThreads(), at most one band per 32768 pixels, so that a small
     // frame is not split below the cost of waking a worker).  Counts are
     // integers, so the result does not depend on the band count.
-    MetricsEngine(int adc_bits, int bins, std::unique_ptr<Criterion> criterion,
-                  int histogram_threads = 0);
+    MetricsEngine(int adc_bits, int bins, std::unique_ptr<Criterion> criterion, int histogram_threads = 0);
 
     // codes: CV_8UC1 (adc_bits <= 8) or CV_16UC1, non-empty, every value in
     // [0, 2^bits − 1] (a value above the top code is a contract violation:

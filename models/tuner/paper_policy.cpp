@@ -37,10 +37,7 @@ void PaperPolicy::reset()
     locked_ = false;
 }
 
-double PaperPolicy::t_of(std::int64_t step) const
-{
-    return std::min(static_cast<double>(step) * dt_s_, t_max_s_);
-}
+double PaperPolicy::t_of(std::int64_t step) const { return std::min(static_cast<double>(step) * dt_s_, t_max_s_); }
 
 bool PaperPolicy::improves(std::int64_t sat, double corr) const
 {
@@ -75,8 +72,7 @@ Decision PaperPolicy::observe(const Observation& obs)
     // A frame captured with another T_adj than the one under evaluation says
     // nothing about it: wait for one that was (the write lands one frame late,
     // or the FPGA repeated a frame).
-    if (ignore_stale_ && !(std::abs(obs.t_adj_captured_s - t_of(step_)) <= tol_s_))
-        return decision("pending");
+    if (ignore_stale_ && !(std::abs(obs.t_adj_captured_s - t_of(step_)) <= tol_s_)) return decision("pending");
 
     if (locked_) {
         if (illumination_changed(obs.sat_pixels, obs.corr)) {

@@ -17,10 +17,10 @@
 namespace sehdr::tuner {
 
 struct Observation {
-    std::int64_t frame = 0;          // frame counter (informative only)
-    double t_adj_captured_s = 0.0;   // [s] T_adj the frame was captured with
-    std::int64_t sat_pixels = 0;     // pixels at the top code
-    double corr = 0.0;               // criterion value
+    std::int64_t frame = 0;         // frame counter (informative only)
+    double t_adj_captured_s = 0.0;  // [s] T_adj the frame was captured with
+    std::int64_t sat_pixels = 0;    // pixels at the top code
+    double corr = 0.0;              // criterion value
 };
 
 // Tuner phase; the values are the codes of host.phase in the VCD.
@@ -43,8 +43,8 @@ inline const std::string& phase_name(Phase p)
 }
 
 struct Decision {
-    double next_t_adj_s = 0.0;  // [s] value to write to the FPGA now (write it every frame)
-    Phase phase = Phase::fixed; // tuning | locked (paper, searches) | fixed
+    double next_t_adj_s = 0.0;   // [s] value to write to the FPGA now (write it every frame)
+    Phase phase = Phase::fixed;  // tuning | locked (paper, searches) | fixed
     // What this frame did: "improve" (T_adj += ΔT_adj), "cap" (improved, next
     // T_adj clamped to T_max, still tuning), "cap_stop" (improved at T_max with
     // tuner.cap_stops: locked there), "stop" (no improvement: back to T_prev,
@@ -52,9 +52,9 @@ struct Decision {
     // (illumination change: tuning from T_adj = 0), "pending" (frame captured
     // with another T_adj than the one under evaluation: ignored), "fixed".
     std::string event;
-    double t_prev_s = 0.0;        // [s] T_prev after this frame
-    std::int64_t prev_sat = 0;    // prev_sat after this frame
-    double prev_corr = 0.0;       // prev_corr after this frame (−inf right after init)
+    double t_prev_s = 0.0;      // [s] T_prev after this frame
+    std::int64_t prev_sat = 0;  // prev_sat after this frame
+    double prev_corr = 0.0;     // prev_corr after this frame (−inf right after init)
 };
 
 class Policy {
@@ -74,12 +74,12 @@ public:
 // value the FPGA holds at reset: the fixed policy keeps it; the paper policy
 // starts from T_adj = 0 as the flowchart says and treats frames captured with
 // another value as pending.
-std::unique_ptr<Policy> make_policy(const TunerConfig& cfg, std::int64_t pixel_count,
-                                    double t_max_s, double initial_t_adj_s);
+std::unique_ptr<Policy> make_policy(const TunerConfig& cfg, std::int64_t pixel_count, double t_max_s,
+                                    double initial_t_adj_s);
 
 // A fresh policy fed `log` in order: for the closed-loop system test (the T_adj
 // sequence written must equal the replay of the flowchart on the logged metrics).
-std::vector<Decision> replay(const TunerConfig& cfg, std::int64_t pixel_count, double t_max_s,
-                             double initial_t_adj_s, const std::vector<Observation>& log);
+std::vector<Decision> replay(const TunerConfig& cfg, std::int64_t pixel_count, double t_max_s, double initial_t_adj_s,
+                             const std::vector<Observation>& log);
 
 }  // namespace sehdr::tuner

@@ -76,8 +76,7 @@ Decision SearchPolicy::decision(const char* event) const
 
 Decision SearchPolicy::observe(const Observation& obs)
 {
-    if (ignore_stale_ && !(std::abs(obs.t_adj_captured_s - target_s_) <= tol_s_))
-        return decision("pending");
+    if (ignore_stale_ && !(std::abs(obs.t_adj_captured_s - target_s_) <= tol_s_)) return decision("pending");
 
     if (locked_) {
         if (illumination_changed(obs.sat_pixels, obs.corr)) {
@@ -90,8 +89,7 @@ Decision SearchPolicy::observe(const Observation& obs)
             start_search(true, hint);
             // A search that begins where this frame was captured (from the last
             // optimum) uses it as its first measurement: one frame sooner.
-            if (!(std::abs(obs.t_adj_captured_s - target_s_) <= tol_s_))
-                return decision("restart");
+            if (!(std::abs(obs.t_adj_captured_s - target_s_) <= tol_s_)) return decision("restart");
             evaluate(obs);
             return decision("restart");
         }

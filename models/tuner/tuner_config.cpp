@@ -43,8 +43,7 @@ void check_choice(const std::string& key, const std::string& v, const std::vecto
 
 const std::vector<std::string>& tuner_policy_names()
 {
-    static const std::vector<std::string> names{"fixed", "paper", "from_previous",
-                                                "dynamic_step", "golden"};
+    static const std::vector<std::string> names{"fixed", "paper", "from_previous", "dynamic_step", "golden"};
     return names;
 }
 
@@ -120,8 +119,7 @@ void register_tuner_params(config::Registry& reg, TunerConfig& cfg)
         .describe("frames captured with a T_adj other than the one under evaluation (late "
                   "register write, duplicated frame): ignore (reported as pending) or "
                   "evaluate as if captured with the commanded T_adj");
-    reg.add_real("tuner.t_adj_match_tolerance", &cfg.t_adj_match_tolerance_s,
-                 d.t_adj_match_tolerance_s)
+    reg.add_real("tuner.t_adj_match_tolerance", &cfg.t_adj_match_tolerance_s, d.t_adj_match_tolerance_s)
         .unit("s")
         .range(0.0, k_inf)
         .describe("a frame's captured T_adj within this of the commanded value counts as "
@@ -133,8 +131,7 @@ void validate_tuner(const TunerConfig& c)
     check_choice("tuner.policy", c.policy, tuner_policy_names());
     if (!(c.sat_weight >= 0.0 && c.sat_weight <= 1e6))
         fail("tuner.sat_weight", "must be in [0, 1e6], got " + show(c.sat_weight));
-    if (!(c.min_gain >= 0.0 && c.min_gain <= 1.0))
-        fail("tuner.min_gain", "must be in [0, 1], got " + show(c.min_gain));
+    if (!(c.min_gain >= 0.0 && c.min_gain <= 1.0)) fail("tuner.min_gain", "must be in [0, 1], got " + show(c.min_gain));
     check_choice("tuner.criterion", c.criterion, k_criteria);
     check_choice("tuner.locked_tracking", c.locked_tracking, k_tracking);
     check_choice("tuner.sat_compare", c.sat_compare, k_compare);
@@ -145,24 +142,18 @@ void validate_tuner(const TunerConfig& c)
     if (!(c.delta_t_adj_s > 0.0) || !std::isfinite(c.delta_t_adj_s))
         fail("tuner.delta_t_adj", "must be a positive time in s, got " + show(c.delta_t_adj_s));
     if (!(c.k1 > 1.0) || !std::isfinite(c.k1))
-        fail("tuner.k1", "must be > 1 (a restart needs an increase of saturated pixels), got " +
-                             show(c.k1));
+        fail("tuner.k1", "must be > 1 (a restart needs an increase of saturated pixels), got " + show(c.k1));
     if (!(c.k2 > 0.0 && c.k2 < 1.0))
-        fail("tuner.k2", "must be in (0, 1) (a restart needs a decrease of corr), got " +
-                             show(c.k2));
+        fail("tuner.k2", "must be in (0, 1) (a restart needs a decrease of corr), got " + show(c.k2));
     const int b = c.histogram_bins;
     if (b != 0 && (b < 2 || b > 65536 || (b & (b - 1)) != 0))
         fail("tuner.histogram_bins",
-             "must be 0 (one bin per code) or a power of two in [2, 65536], got " +
-                 std::to_string(b));
+             "must be 0 (one bin per code) or a power of two in [2, 65536], got " + std::to_string(b));
     if (c.histogram_threads < 0 || c.histogram_threads > 256)
-        fail("tuner.histogram_threads",
-             "must be in [0, 256] (0 = auto), got " + std::to_string(c.histogram_threads));
-    if (!(c.t_adj_match_tolerance_s >= 0.0) ||
-        !(c.t_adj_match_tolerance_s < 0.5 * c.delta_t_adj_s))
-        fail("tuner.t_adj_match_tolerance",
-             "must be in [0, delta_t_adj/2) = [0, " + show(0.5 * c.delta_t_adj_s) + ") s, got " +
-                 show(c.t_adj_match_tolerance_s));
+        fail("tuner.histogram_threads", "must be in [0, 256] (0 = auto), got " + std::to_string(c.histogram_threads));
+    if (!(c.t_adj_match_tolerance_s >= 0.0) || !(c.t_adj_match_tolerance_s < 0.5 * c.delta_t_adj_s))
+        fail("tuner.t_adj_match_tolerance", "must be in [0, delta_t_adj/2) = [0, " + show(0.5 * c.delta_t_adj_s) +
+                                                ") s, got " + show(c.t_adj_match_tolerance_s));
 }
 
 }  // namespace sehdr::tuner

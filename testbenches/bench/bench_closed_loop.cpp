@@ -14,10 +14,10 @@ void BM_closed_loop(benchmark::State& st)
     const int w = int(st.range(0)), h = int(st.range(1)), frames = int(st.range(2));
     const auto out = std::filesystem::temp_directory_path() / fmt::format("sehdr-bench-loop-{}x{}", w, h);
     // 1080 rows at 10 us do not fit the 10 ms gap of the prototype timing: faster rows.
-    const std::string cmd = fmt::format(
-        "'{}' run --quiet --out '{}' --frames {} --set array.width={} --set array.height={} "
-        "--set sequencer.t_row={} --set output.plots=false --set output.vcd= --set output.png_every=0",
-        SEHDR_BINARY, out.string(), frames, w, h, h > 500 ? 4e-6 : 10e-6);
+    const std::string cmd =
+        fmt::format("'{}' run --quiet --out '{}' --frames {} --set array.width={} --set array.height={} "
+                    "--set sequencer.t_row={} --set output.plots=false --set output.vcd= --set output.png_every=0",
+                    SEHDR_BINARY, out.string(), frames, w, h, h > 500 ? 4e-6 : 10e-6);
     double frames_done = 0;
     for (auto _ : st) {
         std::filesystem::remove_all(out);
@@ -31,6 +31,11 @@ void BM_closed_loop(benchmark::State& st)
     std::filesystem::remove_all(out);
 }
 
-BENCHMARK(BM_closed_loop)->Args({320, 240, 200})->Args({1920, 1080, 20})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_closed_loop)
+    ->Args({320, 240, 200})
+    ->Args({1920, 1080, 20})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 }  // namespace

@@ -27,11 +27,10 @@ public:
         for (const auto& r : runs) {
             if (r.run_type != Run::RT_Iteration) continue;
             const std::string name = r.benchmark_name();
-            real_ns[name] = r.GetAdjustedRealTime() *
-                            (r.time_unit == benchmark::kNanosecond    ? 1.0
-                             : r.time_unit == benchmark::kMicrosecond ? 1e3
-                             : r.time_unit == benchmark::kMillisecond ? 1e6
-                                                                      : 1e9);
+            real_ns[name] = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kNanosecond    ? 1.0
+                                                       : r.time_unit == benchmark::kMicrosecond ? 1e3
+                                                       : r.time_unit == benchmark::kMillisecond ? 1e6
+                                                                                                : 1e9);
             for (const auto& [k, c] : r.counters) counters[name][k] = c.value;
         }
     }
@@ -51,13 +50,12 @@ int main(int argc, char** argv)
         if (n == rep.real_ns.end() || d == rep.real_ns.end() || d->second <= 0) continue;
         if (!header) {
             fmt::print("\nRatios measured in this run (target: at most the given value)\n");
-            fmt::print("{:<44} {:>9} {:>7}  {}\n", "numerator / denominator", "ratio", "target",
-                       "what");
+            fmt::print("{:<44} {:>9} {:>7}  {}\n", "numerator / denominator", "ratio", "target", "what");
             header = true;
         }
         const double r = n->second / d->second;
-        fmt::print("{:<44} {:>9.3f} {:>7.2f}  {}{}\n", s.numerator + " / " + s.denominator, r,
-                   s.target, s.what, r <= s.target ? "" : "  [ABOVE TARGET]");
+        fmt::print("{:<44} {:>9.3f} {:>7.2f}  {}{}\n", s.numerator + " / " + s.denominator, r, s.target, s.what,
+                   r <= s.target ? "" : "  [ABOVE TARGET]");
     }
     benchmark::Shutdown();
     return 0;

@@ -30,6 +30,5 @@ struct RatioRegistrar {
 
 #define SEHDR_BENCH_CAT2(a, b) a##b
 #define SEHDR_BENCH_CAT(a, b) SEHDR_BENCH_CAT2(a, b)
-#define SEHDR_BENCH_RATIO(num, den, target, what)                                          \
-    static ::sehdr::bench::RatioRegistrar SEHDR_BENCH_CAT(sehdr_ratio_, __LINE__)(num, den, \
-                                                                                target, what)
+#define SEHDR_BENCH_RATIO(num, den, target, what)                                                                      \
+    static ::sehdr::bench::RatioRegistrar SEHDR_BENCH_CAT(sehdr_ratio_, __LINE__)(num, den, target, what)

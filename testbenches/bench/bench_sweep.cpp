@@ -81,7 +81,7 @@ void BM_startup_default_qvga(benchmark::State& st)
     st.counters["scene_ms"] = 1e3 * scene / n;
     st.counters["elaborate_ms"] = 1e3 * elaborate / n;
     st.counters["simulate_ms"] = 1e3 * simulate / n;
-    st.counters["startup_ms"] = 1e3 * (loader + configure + scene + elaborate) / n;  // target < 30
+    st.counters["startup_ms"] = 1e3 * (loader + configure + scene + elaborate) / n;                  // target < 30
     st.counters["rest_ms"] = 1e3 * (total - loader - configure - scene - elaborate - simulate) / n;  // outputs, exit
     fs::remove_all(out);
 }

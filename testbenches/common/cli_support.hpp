@@ -29,10 +29,7 @@ inline CliResult run_cli(const std::string& args, const std::string& cwd = "")
     return r;
 }
 
-inline void write_text(const std::filesystem::path& p, const std::string& s)
-{
-    std::ofstream(p) << s;
-}
+inline void write_text(const std::filesystem::path& p, const std::string& s) { std::ofstream(p) << s; }
 
 inline bool dir_has_files(const std::filesystem::path& p)
 {

@@ -31,11 +31,10 @@ void failing_report_handler(const sc_core::sc_report& rep, const sc_core::sc_act
                 sc_core::sc_report_handler::default_handler(rep, sc_core::SC_DISPLAY);
                 return;
             }
-        FAIL_CHECK("SystemC report (" << (sev == sc_core::SC_WARNING ? "warning" : "error")
-                                      << "): " << msg);
+        FAIL_CHECK("SystemC report (" << (sev == sc_core::SC_WARNING ? "warning" : "error") << "): " << msg);
     }
-    sc_core::sc_report_handler::default_handler(rep, actions & ~sc_core::SC_THROW & ~sc_core::SC_STOP &
-                                                         ~sc_core::SC_ABORT);
+    sc_core::sc_report_handler::default_handler(rep,
+                                                actions & ~sc_core::SC_THROW & ~sc_core::SC_STOP & ~sc_core::SC_ABORT);
 }
 
 }  // namespace

@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include <unistd.h>
 #include <string>
+#include <unistd.h>
 
 namespace sehdr::testing {
 
@@ -37,10 +37,10 @@ inline std::filesystem::path scratch_dir(const std::string& name)
 }  // namespace sehdr::testing
 
 // Catch2 2.x has no SKIP: report and return, visibly.
-#define SKIP_WITHOUT_SHARED()                                                                 \
-    do {                                                                                      \
-        if (sehdr::testing::shared_dir().empty()) {                                           \
-            WARN("SKIPPED: ../shared/scenes is absent (fresh clone); this test needs it");    \
-            return;                                                                           \
-        }                                                                                     \
+#define SKIP_WITHOUT_SHARED()                                                                                          \
+    do {                                                                                                               \
+        if (sehdr::testing::shared_dir().empty()) {                                                                    \
+            WARN("SKIPPED: ../shared/scenes is absent (fresh clone); this test needs it");                             \
+            return;                                                                                                    \
+        }                                                                                                              \
     } while (0)

@@ -32,8 +32,12 @@ TEST_CASE("core validation: inconsistent values name every key involved", "[conf
     expect([](CoreConfig& k) { k.pixel.v_mid_v = 1.6; }, {"pixel.v_mid", "pixel.v_reset"});
     expect([](CoreConfig& k) { k.pixel.v_mid_v = 0.0; }, {"pixel.v_mid", "pixel.va_floor"});
     expect([](CoreConfig& k) { k.adc.v_sat_v = 1.6; }, {"adc.v_dark", "adc.v_sat"});
-    expect([](CoreConfig& k) { k.sequencer.t_adj_s = 1e-6; k.switches.pulse_width_s = 1e-6; },
-           {"switches.pulse_width", "sequencer.t_adj"});
+    expect(
+        [](CoreConfig& k) {
+            k.sequencer.t_adj_s = 1e-6;
+            k.switches.pulse_width_s = 1e-6;
+        },
+        {"switches.pulse_width", "sequencer.t_adj"});
     expect([](CoreConfig& k) { k.sequencer.frame_period_s = 0.1; }, {"sequencer.frame_period", "readout"});
     expect([](CoreConfig& k) { k.sequencer.t_adj_s = 2.0000005e-3; }, {"sequencer.t_adj", "nanoseconds"});
     // --vcd takes any path (written atomically beside its destination): not a config error.

@@ -74,8 +74,10 @@ TEST_CASE("registry: malformed YAML reports file, line and column", "[config]")
     Registry r;
     Small s;
     reg_small(r, s);
-    CHECK_THROWS_WITH(r.load_yaml_text("pixel:\n  v_mid: [0.7\n", "bad.yaml"), Contains("bad.yaml:") && Contains("malformed YAML"));
-    CHECK_THROWS_WITH(r.load_yaml_file("/nonexistent/x.yaml"), Contains("/nonexistent/x.yaml") && Contains("cannot read"));
+    CHECK_THROWS_WITH(r.load_yaml_text("pixel:\n  v_mid: [0.7\n", "bad.yaml"),
+                      Contains("bad.yaml:") && Contains("malformed YAML"));
+    CHECK_THROWS_WITH(r.load_yaml_file("/nonexistent/x.yaml"),
+                      Contains("/nonexistent/x.yaml") && Contains("cannot read"));
     CHECK_THROWS_WITH(r.set_assignment("pixel.v_mid"), Contains("expected KEY=VALUE"));
 }
 

@@ -119,7 +119,8 @@ TEST_CASE("The plane pass accumulates the sums the sharing loss needs", "[energy
     seg.gain = 1;
     S.segments = {seg};
     const auto r = kernels::run_pass(P, S);
-    const double from_sums = energy::sharing_loss_from_sums_j(r.weighted_va_sq_sum, r.weighted_va_sum, r.weight_sum, 20e-15);
+    const double from_sums =
+        energy::sharing_loss_from_sums_j(r.weighted_va_sq_sum, r.weighted_va_sum, r.weight_sum, 20e-15);
     REQUIRE(from_sums > 1e-16);
     CHECK(from_sums == Approx(energy::sharing_loss_j(P.va_v, 20e-15)).epsilon(1e-9));
 }
@@ -152,8 +153,8 @@ TEST_CASE("Finite switches: a short pulse dissipates what the resistors integrat
         const double from_ode = ode_resistor_dissipation(va0, r, c, {}, t, 400);
         INFO("t = " << t / tau << " tau");
         CHECK(from_solution == Approx(from_ode).epsilon(1e-7));
-        CHECK(from_solution > last);     // dissipation grows with the pulse ...
-        CHECK(from_solution < ideal);    // ... towards the ideal loss
+        CHECK(from_solution > last);   // dissipation grows with the pulse ...
+        CHECK(from_solution < ideal);  // ... towards the ideal loss
         last = from_solution;
     }
 }
@@ -202,5 +203,6 @@ TEST_CASE("Frame breakdown from activity counts, by hand", "[energy]")
     CHECK(b.adc_j == Approx(12 * 0.5e-12 * 256));
     CHECK(b.readout_j == Approx(96 * 30e-12));
     CHECK(b.host_link_j == Approx(96 * 100e-12));
-    CHECK(b.total_j() == Approx(b.gl_en_gate_j + 1e-12 + b.buffers_j + b.reset_j + b.adc_j + b.readout_j + b.host_link_j));
+    CHECK(b.total_j() ==
+          Approx(b.gl_en_gate_j + 1e-12 + b.buffers_j + b.reset_j + b.adc_j + b.readout_j + b.host_link_j));
 }

@@ -31,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             if (line.rfind("#set ", 0) == 0) reg.set_assignment(line.substr(5));
         app::validate_all(cfg);
         app::apply_scenario_extras(cfg);
-        if (cfg.scene.sequence.frame_period_s == 0) cfg.scene.sequence.frame_period_s = cfg.core.sequencer.frame_period_s;
+        if (cfg.scene.sequence.frame_period_s == 0)
+            cfg.scene.sequence.frame_period_s = cfg.core.sequencer.frame_period_s;
         // The stimulus (scene, sequence, flicker) only for small arrays: a large
         // valid one costs time, not coverage.
         if (std::int64_t(cfg.core.array.width) * cfg.core.array.height <= 64 * 64)

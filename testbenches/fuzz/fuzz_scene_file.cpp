@@ -13,7 +13,6 @@
 
 #include <unistd.h>
 
-
 namespace {
 const std::string& scratch()
 {
@@ -22,7 +21,9 @@ const std::string& scratch()
 }
 // OpenEXR on, as sehdr does; OpenCV's own pixel limit lower than sehdr's (2^25), so
 // that inputs declaring a large valid image cost a header read, not a decode.
-const int init = [] { return setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 0) + setenv("OPENCV_IO_MAX_IMAGE_PIXELS", "1048576", 1); }();
+const int init = [] {
+    return setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 0) + setenv("OPENCV_IO_MAX_IMAGE_PIXELS", "1048576", 1);
+}();
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
@@ -36,7 +37,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
         const auto plane = sehdr::stimuli::load_scene_file(scratch(), "scene.file");
         if (plane.empty() || plane.total() > std::size_t(sehdr::stimuli::max_scene_pixels)) std::abort();
-    } catch (const sehdr::config::ConfigError&) {
-    }
+    } catch (const sehdr::config::ConfigError&) {}
     return 0;
 }

@@ -12,7 +12,6 @@
 
 #include <unistd.h>
 
-
 namespace {
 const std::string& scratch()
 {

@@ -53,25 +53,25 @@ void BM_stream(benchmark::State& st)
     Fixture f(int(st.range(0)), int(st.range(1)));
     const int H = f.P.height(), W = f.P.width();
     for (auto _ : st) {
-        tbb::parallel_for(tbb::blocked_range<int>(0, (H + kRowsPerBlock - 1) / kRowsPerBlock, 1),
-                          [&](const tbb::blocked_range<int>& r) {
-                              for (int b = r.begin(); b != r.end(); ++b)
-                                  for (int y = b * kRowsPerBlock; y < std::min(H, (b + 1) * kRowsPerBlock); ++y) {
-                                      const double* ip = f.P.i_px_a[y];
-                                      double* qp = f.P.q_s[y];
-                                      std::uint8_t* onp = f.P.on[y];
-                                      for (int x = 0; x < W; ++x) {
-                                          qp[x] += ip[x];
-                                          onp[x] ^= 1;
-                                      }
-                                  }
-                          },
-                          tbb::simple_partitioner());
+        tbb::parallel_for(
+            tbb::blocked_range<int>(0, (H + kRowsPerBlock - 1) / kRowsPerBlock, 1),
+            [&](const tbb::blocked_range<int>& r) {
+                for (int b = r.begin(); b != r.end(); ++b)
+                    for (int y = b * kRowsPerBlock; y < std::min(H, (b + 1) * kRowsPerBlock); ++y) {
+                        const double* ip = f.P.i_px_a[y];
+                        double* qp = f.P.q_s[y];
+                        std::uint8_t* onp = f.P.on[y];
+                        for (int x = 0; x < W; ++x) {
+                            qp[x] += ip[x];
+                            onp[x] ^= 1;
+                        }
+                    }
+            },
+            tbb::simple_partitioner());
         benchmark::ClobberMemory();
     }
-    st.counters["ns_per_pixel"] = benchmark::Counter(double(f.P.i_px_a.total()),
-                                                     benchmark::Counter::kIsIterationInvariantRate |
-                                                         benchmark::Counter::kInvert);
+    st.counters["ns_per_pixel"] = benchmark::Counter(
+        double(f.P.i_px_a.total()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 // A whole frame at a tuned T_adj (5.6 ms: the paper's first optimum, 17
@@ -105,9 +105,13 @@ BENCHMARK(BM_interval)->SIZES->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_stream)->SIZES->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_frame)->SIZES->Unit(benchmark::kMillisecond)->UseRealTime();
 
-SEHDR_BENCH_RATIO("BM_interval/320/240/real_time", "BM_stream/320/240/real_time", 3.0, "pixel-interval vs streaming bound, QVGA");
-SEHDR_BENCH_RATIO("BM_interval/640/480/real_time", "BM_stream/640/480/real_time", 3.0, "pixel-interval vs streaming bound, VGA");
-SEHDR_BENCH_RATIO("BM_interval/1920/1080/real_time", "BM_stream/1920/1080/real_time", 3.0, "pixel-interval vs streaming bound, 1080p");
-SEHDR_BENCH_RATIO("BM_interval/3840/2160/real_time", "BM_stream/3840/2160/real_time", 3.0, "pixel-interval vs streaming bound, 4K");
+SEHDR_BENCH_RATIO("BM_interval/320/240/real_time", "BM_stream/320/240/real_time", 3.0,
+                  "pixel-interval vs streaming bound, QVGA");
+SEHDR_BENCH_RATIO("BM_interval/640/480/real_time", "BM_stream/640/480/real_time", 3.0,
+                  "pixel-interval vs streaming bound, VGA");
+SEHDR_BENCH_RATIO("BM_interval/1920/1080/real_time", "BM_stream/1920/1080/real_time", 3.0,
+                  "pixel-interval vs streaming bound, 1080p");
+SEHDR_BENCH_RATIO("BM_interval/3840/2160/real_time", "BM_stream/3840/2160/real_time", 3.0,
+                  "pixel-interval vs streaming bound, 4K");
 
 }  // namespace

@@ -10,11 +10,11 @@ TEST_CASE("ADC: mid-tread transfer, clamping and the saturated top code", "[kern
     const double lsb = a.lsb_v();
     CHECK(lsb == Approx(1.5 / 255));
     CHECK(convert_one(1.5, a) == 0);
-    CHECK(convert_one(1.6, a) == 0);                  // above v_dark clamps at 0
+    CHECK(convert_one(1.6, a) == 0);  // above v_dark clamps at 0
     CHECK(convert_one(1.5 - 0.49 * lsb, a) == 0);
     CHECK(convert_one(1.5 - 0.51 * lsb, a) == 1);
     CHECK(convert_one(0.0, a) == 255);
-    CHECK(convert_one(-1.0, a) == 255);               // beyond v_sat: saturated
+    CHECK(convert_one(-1.0, a) == 255);  // beyond v_sat: saturated
     CHECK(convert_one(0.51 * lsb, a) == 254);
     a.bits = 10;
     cv::Mat_<double> v(1, 3);

@@ -14,12 +14,12 @@ using namespace sehdr::noise;
 namespace {
 
 struct Truth {
-    double K = 2e-3;           // DN/e-
+    double K = 2e-3;  // DN/e-
     double eta = 0.12;
-    double sigma0_dn = 3.0;    // temporal dark noise before quantization (DN)
-    double dark_dn = 20.3;     // dark level (DN)
+    double sigma0_dn = 3.0;  // temporal dark noise before quantization (DN)
+    double dark_dn = 20.3;   // dark level (DN)
     double prnu = 0.01, dsnu_dn = 0.5;
-    double sat_dn = 3000;      // the signal clips at dark + sat_dn (top code)
+    double sat_dn = 3000;  // the signal clips at dark + sat_dn (top code)
     int w = 160, h = 120, points = 60, L = 16;
 };
 
@@ -75,11 +75,12 @@ TEST_CASE("emva saturation index: the variance maximum, not fooled by one noisy 
     CHECK(emva::saturation_index({1, 2, 3, 2.9, 5, 4.8, 0.1}) == 4);  // one dip below the peak: kept going
     CHECK(emva::saturation_index({1, 2, 3, 4, 5}) == 4);              // never saturated: the last point
     CHECK(emva::saturation_index({5, 4, 3}) == 0);
-    CHECK(emva::saturation_index({1.0, 1.5, 1.8, 1.0, 0.5}) == 2);    // stops above two darker points
-    CHECK(emva::saturation_index({2, 1.5, 1.8, 1.0, 0.5}) == 0);      // a darker point at the candidate's level: goes on
+    CHECK(emva::saturation_index({1.0, 1.5, 1.8, 1.0, 0.5}) == 2);  // stops above two darker points
+    CHECK(emva::saturation_index({2, 1.5, 1.8, 1.0, 0.5}) == 0);    // a darker point at the candidate's level: goes on
 }
 
-TEST_CASE("emva evaluate: a 16-bit-like series gives back the true gain, QE, dark noise, DSNU, PRNU", "[noise][emva][analysis]")
+TEST_CASE("emva evaluate: a 16-bit-like series gives back the true gain, QE, dark noise, DSNU, PRNU",
+          "[noise][emva][analysis]")
 {
     const Truth t;
     const auto s = synthetic(t, 11);
@@ -118,7 +119,8 @@ TEST_CASE("emva evaluate: below 0.49 DN the dark noise is the standard's quantiz
     CHECK(r.sigma_d_e == Approx(std::sqrt(0.24 - 1.0 / 12) / r.K_dn_per_e));
 }
 
-TEST_CASE("quantized variance: Sheppard's limit, the noiseless limits and a Monte Carlo cross-check", "[noise][emva][analysis]")
+TEST_CASE("quantized variance: Sheppard's limit, the noiseless limits and a Monte Carlo cross-check",
+          "[noise][emva][analysis]")
 {
     CHECK(emva::quantized_variance(4.0, 10.3, 0.0) == Approx(4.0 + 1.0 / 12).epsilon(1e-6));
     // Computed from the CDF below 1.5 LSB (Sheppard above): continuous at the switch.
@@ -147,7 +149,8 @@ TEST_CASE("quantized variance: Sheppard's limit, the noiseless limits and a Mont
     CHECK(emva::quantized_variance(0.09, 3.2, 0.2) == Approx(acc / pixels).epsilon(0.01));
 }
 
-TEST_CASE("quantization-aware fit recovers K and the dark noise where the standard's K is biased", "[noise][emva][analysis]")
+TEST_CASE("quantization-aware fit recovers K and the dark noise where the standard's K is biased",
+          "[noise][emva][analysis]")
 {
     // The 8-bit prototype's regime: shot noise below 0.7 DN up to saturation,
     // dark noise 0.13 DN (a sixth of an LSB).
@@ -166,8 +169,8 @@ TEST_CASE("quantization-aware fit recovers K and the dark noise where the standa
     INFO("standard K " << r.K_dn_per_e << ", corrected " << q.K_dn_per_e << ", sigma0 " << std::sqrt(q.sigma0_dn2));
     REQUIRE(q.ok);
     CHECK(r.quantization_limited);
-    CHECK(std::fabs(r.K_dn_per_e / t.K - 1) > 0.05);  // the standard's treatment is biased here...
-    CHECK(q.K_dn_per_e == Approx(t.K).epsilon(0.03)); // ...the exact quantizer model is not
+    CHECK(std::fabs(r.K_dn_per_e / t.K - 1) > 0.05);   // the standard's treatment is biased here...
+    CHECK(q.K_dn_per_e == Approx(t.K).epsilon(0.03));  // ...the exact quantizer model is not
     CHECK(std::sqrt(q.sigma0_dn2) == Approx(t.sigma0_dn).epsilon(0.15));
     CHECK(q.rms_relative_residual < 0.1);
 }

@@ -1,8 +1,8 @@
 // Noise and mismatch model: generators, fixed patterns, temporal noise,
 // statistics and bad input.  No simulation here.
+#include "app/characterize_command.hpp"
 #include "app/full_config.hpp"
 #include "config/param_registry.hpp"
-#include "app/characterize_command.hpp"
 #include "kernels/rng.hpp"
 #include "noise/noise_model.hpp"
 
@@ -149,8 +149,10 @@ TEST_CASE("fixed patterns are identical across frames for one seed and differ fo
     const noise::NoiseModel a(cfg.core, cfg.noise);
     const auto f0 = a.frame(0), f7 = a.frame(7);
     REQUIRE(!f0.prnu_gain.empty());
-    for (auto [p, q] : {std::pair{&f0.prnu_gain, &f7.prnu_gain}, {&f0.small_ratio_gain, &f7.small_ratio_gain},
-                        {&f0.vth_offset_v, &f7.vth_offset_v}, {&f0.dark_px_a, &f7.dark_px_a},
+    for (auto [p, q] : {std::pair{&f0.prnu_gain, &f7.prnu_gain},
+                        {&f0.small_ratio_gain, &f7.small_ratio_gain},
+                        {&f0.vth_offset_v, &f7.vth_offset_v},
+                        {&f0.dark_px_a, &f7.dark_px_a},
                         {&f0.dark_a_a, &f7.dark_a_a}})
         CHECK(same(*p, *q));
     // The same model rebuilt (another run) gives the same patterns.

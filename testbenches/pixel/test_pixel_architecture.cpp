@@ -36,9 +36,9 @@ TEST_CASE("shared Va: partial blocks at the right and bottom edges hold the pixe
     const auto n = a.node_current(p);
     // Block means: node (0,0) = mean over x 0..2, y 0..2 = 1 + 1 + 10 = 12.
     CHECK(n(0, 0) == Approx(12.0));
-    CHECK(n(0, 2) == Approx(1 + 6 + 10));     // x = 6, y 0..2
-    CHECK(n(1, 0) == Approx(1 + 1 + 35));     // x 0..2, y 3..4
-    CHECK(n(1, 2) == Approx(1 + 6 + 35));     // x = 6, y 3..4
+    CHECK(n(0, 2) == Approx(1 + 6 + 10));  // x = 6, y 0..2
+    CHECK(n(1, 0) == Approx(1 + 1 + 35));  // x 0..2, y 3..4
+    CHECK(n(1, 2) == Approx(1 + 6 + 35));  // x = 6, y 3..4
     // Charge view: the sum over nodes of mean x pixels equals the sum over pixels.
     double s_nodes = 0;
     for (int ny = 0; ny < 2; ++ny)

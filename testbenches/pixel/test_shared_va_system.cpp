@@ -92,7 +92,7 @@ TEST_CASE("shared Va, T_adj >= T_max is local per block: each block stops when i
           "[pixel][shared_va][limits]")
 {
     const int W = 25, H = 14, k = 3;
-    const auto cfg = shared_config(W, H, k, 0.2);  // > t_max = 0.1 s: no pulse
+    const auto cfg = shared_config(W, H, k, 0.2);      // > t_max = 0.1 s: no pulse
     const auto I = random_plane(W, H, 1e-15, 3.0, 8);  // some blocks stop before T_max, some do not
     const auto run = run_system(cfg, I, 1);
     REQUIRE(run.frames.size() >= 1);

@@ -60,7 +60,8 @@ TEST_CASE("Naturalness of an aligned two-level pattern equals the hand-computed 
         for (int x = 0; x < 176; ++x) m.at<double>(y, x) = ((x % 11 + y % 11) % 2 == 0) ? lo : hi;
     const double n_lo = 61, n_hi = 60, n = 121;
     const double mean_block = (n_lo * lo + n_hi * hi) / n;
-    const double var = (n_lo * (lo - mean_block) * (lo - mean_block) + n_hi * (hi - mean_block) * (hi - mean_block)) / (n - 1);
+    const double var =
+        (n_lo * (lo - mean_block) * (lo - mean_block) + n_hi * (hi - mean_block) * (hi - mean_block)) / (n - 1);
     const double sig = std::sqrt(var);
     const auto beta = [](double x) { return std::pow(x, 3.4) * std::pow(1 - x, 9.1); };  // the constant cancels
     const double mode = 3.4 / 12.5;

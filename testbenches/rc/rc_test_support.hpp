@@ -12,8 +12,7 @@
 namespace sehdr::rc::testing {
 
 // Σ_j G_ij (V_i − V_j) with uniform or per-switch conductances (S).
-inline cv::Mat_<double> laplacian_current(const cv::Mat_<double>& v,
-                                          const std::function<double(int, int, int, int)>& g)
+inline cv::Mat_<double> laplacian_current(const cv::Mat_<double>& v, const std::function<double(int, int, int, int)>& g)
 {
     cv::Mat_<double> out(v.rows, v.cols, 0.0);
     for (int y = 0; y < v.rows; ++y)
@@ -30,9 +29,8 @@ inline cv::Mat_<double> laplacian_current(const cv::Mat_<double>& v,
 // Explicit Euler for C·dV/dt = −Σ G (V_i − V_j) − C·g·a, optional floor where
 // a node at the floor stops discharging (the true rail behaviour).
 inline cv::Mat_<double> euler(const cv::Mat_<double>& v_start, const cv::Mat_<double>& c,
-                              const std::function<double(int, int, int, int)>& g,
-                              const cv::Mat_<double>& slew, double gain, double t, double dt,
-                              double floor = -std::numeric_limits<double>::infinity())
+                              const std::function<double(int, int, int, int)>& g, const cv::Mat_<double>& slew,
+                              double gain, double t, double dt, double floor = -std::numeric_limits<double>::infinity())
 {
     cv::Mat_<double> v = v_start.clone();  // a Mat_ copy would share the caller's data
     const int steps = static_cast<int>(std::llround(t / dt));
@@ -52,8 +50,8 @@ inline cv::Mat_<double> euler(const cv::Mat_<double>& v_start, const cv::Mat_<do
 // Exact solution by dense symmetric eigen-decomposition: y = C^½V,
 // y' = −M y − g·C^½ a with M = C^-½ K C^-½; per eigenmode closed form.
 inline cv::Mat_<double> dense_exact(const cv::Mat_<double>& v0, const cv::Mat_<double>& c,
-                                    const std::function<double(int, int, int, int)>& g,
-                                    const cv::Mat_<double>& slew, double gain, double t)
+                                    const std::function<double(int, int, int, int)>& g, const cv::Mat_<double>& slew,
+                                    double gain, double t)
 {
     const int w = v0.cols, h = v0.rows, n = w * h;
     cv::Mat_<double> m(n, n, 0.0);
@@ -103,8 +101,7 @@ inline cv::Mat_<double> test_field(int w, int h, double lo, double hi, int salt)
     cv::Mat_<double> m(h, w);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const double s = std::sin(1.7 * x + 0.9 * y * y + 0.37 * salt) *
-                             std::cos(0.45 * x * y + 1.3 * salt);
+            const double s = std::sin(1.7 * x + 0.9 * y * y + 0.37 * salt) * std::cos(0.45 * x * y + 1.3 * salt);
             m(y, x) = lo + (hi - lo) * 0.5 * (1.0 + s);
         }
     return m;

@@ -20,8 +20,7 @@ TEST_CASE("charge injection: interior edge and corner nodes get 4 3 and 2 switch
     CHECK(dv(2, 0) == Approx(3 * per_switch));
     CHECK(dv(h - 1, 3) == Approx(3 * per_switch));
     CHECK(dv(2, w - 1) == Approx(3 * per_switch));
-    for (auto [y, x] : {std::pair{0, 0}, std::pair{0, w - 1}, std::pair{h - 1, 0},
-                        std::pair{h - 1, w - 1}})
+    for (auto [y, x] : {std::pair{0, 0}, std::pair{0, w - 1}, std::pair{h - 1, 0}, std::pair{h - 1, w - 1}})
         CHECK(dv(y, x) == Approx(2 * per_switch));
     // So the border sits +10 mV (edge) and +20 mV (corner) above the interior.
     CHECK(dv(0, 3) - dv(2, 3) == Approx(0.01));

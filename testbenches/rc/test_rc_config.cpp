@@ -31,9 +31,8 @@ TEST_CASE("rc keys are registered with documented defaults and units")
     CHECK(p->unit_text() == "Ohm");
     CHECK_FALSE(p->description().empty());
     for (const char* k : {"switches.charge_injection.enabled", "switches.charge_injection.q_per_switch",
-                          "switches.charge_injection.sigma", "switches.charge_injection.seed",
-                          "mismatch.c_a_sigma_rel", "mismatch.r_on_sigma_rel", "mismatch.rc_seed",
-                          "switches.mismatch_tolerance"}) {
+                          "switches.charge_injection.sigma", "switches.charge_injection.seed", "mismatch.c_a_sigma_rel",
+                          "mismatch.r_on_sigma_rel", "mismatch.rc_seed", "switches.mismatch_tolerance"}) {
         INFO(k);
         REQUIRE(reg.find(k));
         CHECK_FALSE(reg.find(k)->description().empty());
@@ -41,8 +40,7 @@ TEST_CASE("rc keys are registered with documented defaults and units")
     reg.set("switches.r_on", "2.5e3", "--set");
     CHECK(cfg.r_on_ohm == 2.5e3);
     CHECK_THROWS_WITH(reg.set("switches.r_on", "0", "--set"), Catch::Contains("switches.r_on"));
-    CHECK_THROWS_WITH(reg.set("mismatch.c_a_sigma_rel", "-0.1", "--set"),
-                      Catch::Contains("mismatch.c_a_sigma_rel"));
+    CHECK_THROWS_WITH(reg.set("mismatch.c_a_sigma_rel", "-0.1", "--set"), Catch::Contains("mismatch.c_a_sigma_rel"));
 }
 
 TEST_CASE("validate_rc names the key: non-positive r_on or c_a or pulse width and overlapping pulses")

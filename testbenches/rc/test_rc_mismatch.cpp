@@ -53,8 +53,8 @@ TEST_CASE("mismatched network: CG + rational exponential equals a dense eigen-de
             red.apply(v, slew, 0.9, t);
             const auto& rep = red.last_report();
             const cv::Mat_<double> ref = dense_exact(v0, c, g_of(g), slew, 0.9, t);
-            INFO(w << "x" << h << " t/RC = " << t / kRC << " iterations " << rep.iterations
-                   << " bound " << rep.total_bound_v());
+            INFO(w << "x" << h << " t/RC = " << t / kRC << " iterations " << rep.iterations << " bound "
+                   << rep.total_bound_v());
             CHECK(rep.converged);
             CHECK_FALSE(rep.cheap_path);
             CHECK(max_abs_diff(v, ref) < 1e-10);

@@ -19,8 +19,7 @@ cv::Mat_<double> mode_field(int w, int h, int p, int q)
 {
     cv::Mat_<double> m(h, w);
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            m(y, x) = std::cos(kPi * p * (x + 0.5) / w) * std::cos(kPi * q * (y + 0.5) / h);
+        for (int x = 0; x < w; ++x) m(y, x) = std::cos(kPi * p * (x + 0.5) / w) * std::cos(kPi * q * (y + 0.5) / h);
     return m;
 }
 
@@ -58,8 +57,7 @@ TEST_CASE("the modal eigenvalues are those of the circuit's node equations (L ap
         for (int p = 0; p < w; ++p)
             for (int q = 0; q < h; ++q) {
                 const cv::Mat_<double> phi = mode_field(w, h, p, q);
-                const cv::Mat_<double> lphi =
-                    testing::laplacian_current(phi, [](int, int, int, int) { return 1.0; });
+                const cv::Mat_<double> lphi = testing::laplacian_current(phi, [](int, int, int, int) { return 1.0; });
                 CHECK(testing::max_abs_diff(lphi, phi * lambda(w, h, p, q)) < 1e-13);
             }
     }

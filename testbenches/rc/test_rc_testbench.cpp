@@ -78,4 +78,3 @@ TEST_CASE("pulse width for a residual follows the slowest mode: tau ln(4/(pi eps
         CHECK(q.tau_slow_s / (r * c) == Approx(1.04e4).epsilon(3e-3));
     }
 }
-

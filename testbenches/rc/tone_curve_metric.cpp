@@ -8,8 +8,8 @@
 
 namespace sehdr::rc::testing {
 
-ToneCurveNonglobality tone_curve_nonglobality(const cv::Mat_<double>& values,
-                                              const cv::Mat_<double>& photocurrent_a, double rel_tol)
+ToneCurveNonglobality tone_curve_nonglobality(const cv::Mat_<double>& values, const cv::Mat_<double>& photocurrent_a,
+                                              double rel_tol)
 {
     if (values.empty() || values.size() != photocurrent_a.size())
         throw std::invalid_argument("tone_curve_nonglobality: planes empty or of different sizes");

@@ -33,8 +33,7 @@ struct ToneCurveNonglobality {
 // curve (values = F(photocurrent), any F) gives exactly 0 for rel_tol = 0 and
 // at most F's variation over rel_tol otherwise.  Throws std::invalid_argument
 // for size mismatch, empty planes or rel_tol < 0.
-ToneCurveNonglobality tone_curve_nonglobality(const cv::Mat_<double>& values,
-                                              const cv::Mat_<double>& photocurrent_a,
+ToneCurveNonglobality tone_curve_nonglobality(const cv::Mat_<double>& values, const cv::Mat_<double>& photocurrent_a,
                                               double rel_tol = 1e-9);
 
 }  // namespace sehdr::rc::testing

@@ -20,9 +20,8 @@ app::FullConfig test_config(int w, int h)
     return cfg;
 }
 
-SystemRun run_system(const app::FullConfig& cfg, const cv::Mat_<double>& plane, int frames,
-                     const std::string& vcd_name, const std::vector<std::array<int, 2>>& probes,
-                     const std::vector<stimuli::GainSegment>& gain)
+SystemRun run_system(const app::FullConfig& cfg, const cv::Mat_<double>& plane, int frames, const std::string& vcd_name,
+                     const std::vector<std::array<int, 2>>& probes, const std::vector<stimuli::GainSegment>& gain)
 {
     app::validate_all(cfg);
     PlaneSource src(plane, gain);
@@ -33,8 +32,7 @@ SystemRun run_system(const app::FullConfig& cfg, const cv::Mat_<double>& plane, 
     sc_core::sc_trace_file* tf = nullptr;
     if (!vcd_name.empty()) {
         out.vcd = std::filesystem::temp_directory_path() / (vcd_name + ".vcd");
-        tf = sc_core::sc_create_vcd_trace_file(
-            (std::filesystem::temp_directory_path() / vcd_name).string().c_str());
+        tf = sc_core::sc_create_vcd_trace_file((std::filesystem::temp_directory_path() / vcd_name).string().c_str());
         tf->set_time_unit(1, sc_core::SC_PS);
         top.trace(tf);
     }
@@ -52,8 +50,8 @@ SystemRun run_system(const app::FullConfig& cfg, const cv::Mat_<double>& plane, 
     return out;
 }
 
-kernels::ClosedFormResult closed_form_for(const app::FullConfig& cfg, const cv::Mat_<double>& plane,
-                                          double t_adj_s, const std::vector<stimuli::GainSegment>& gain)
+kernels::ClosedFormResult closed_form_for(const app::FullConfig& cfg, const cv::Mat_<double>& plane, double t_adj_s,
+                                          const std::vector<stimuli::GainSegment>& gain)
 {
     kernels::ClosedFormInput in;
     in.i_px_a = plane;

@@ -19,8 +19,7 @@ class PlaneSource : public stimuli::StimulusSource {
 public:
     explicit PlaneSource(cv::Mat_<double> plane, std::vector<stimuli::GainSegment> gain = {{0.0, 1.0}})
         : plane_(std::move(plane)), gain_(std::move(gain))
-    {
-    }
+    {}
     int width() const override { return plane_.cols; }
     int height() const override { return plane_.rows; }
     stimuli::FrameStimulus frame(int, double) const override { return {plane_, gain_}; }
@@ -42,7 +41,11 @@ struct SystemRun {
     std::vector<FrameAnalog> frames;
     std::vector<sc::TunedFrame> tuned;
     std::filesystem::path vcd;  // empty unless requested
-    struct Probe { std::string name; int x, y; double final_vpx_v; };
+    struct Probe {
+        std::string name;
+        int x, y;
+        double final_vpx_v;
+    };
     std::vector<Probe> probes;
 };
 
@@ -52,8 +55,7 @@ SystemRun run_system(const app::FullConfig& cfg, const cv::Mat_<double>& plane, 
                      const std::vector<stimuli::GainSegment>& gain = {{0.0, 1.0}});
 
 // Closed form of one frame for the same configuration and plane.
-kernels::ClosedFormResult closed_form_for(const app::FullConfig& cfg, const cv::Mat_<double>& plane,
-                                          double t_adj_s, const std::vector<stimuli::GainSegment>& gain = {{0.0, 1.0}});
-
+kernels::ClosedFormResult closed_form_for(const app::FullConfig& cfg, const cv::Mat_<double>& plane, double t_adj_s,
+                                          const std::vector<stimuli::GainSegment>& gain = {{0.0, 1.0}});
 
 }  // namespace sehdr::testing

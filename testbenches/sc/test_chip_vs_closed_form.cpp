@@ -102,7 +102,8 @@ TEST_CASE("T_adj >= T_max is local adaptation: every pixel crossing within T_max
     CHECK(dark > 10);
 }
 
-TEST_CASE("chip equals the closed form under 100 Hz flicker: illumination segments are exact breakpoints", "[system][oracle][flicker]")
+TEST_CASE("chip equals the closed form under 100 Hz flicker: illumination segments are exact breakpoints",
+          "[system][oracle][flicker]")
 {
     auto cfg = test_config(27, 19);
     cfg.core.sequencer.t_adj_s = 1.7e-3;

@@ -21,8 +21,8 @@
 #include <vector>
 
 using namespace sehdr::fpga;
-using sc_core::sc_time;
 using sc_core::SC_NS;
+using sc_core::sc_time;
 using sc_core::SC_ZERO_TIME;
 using tlm::tlm_response_status;
 
@@ -41,7 +41,7 @@ struct Access1 {
     unsigned int length = 4;
     unsigned int streaming_width = 0;  // 0 -> = length
     bool zero_streaming_width = false;
-    std::vector<unsigned char> be;     // empty -> no byte-enable pointer
+    std::vector<unsigned char> be;  // empty -> no byte-enable pointer
     bool null_data = false;
 };
 
@@ -54,8 +54,7 @@ struct Result1 {
 
 std::uint32_t le32(const unsigned char* p)
 {
-    return std::uint32_t{p[0]} | (std::uint32_t{p[1]} << 8) | (std::uint32_t{p[2]} << 16) |
-           (std::uint32_t{p[3]} << 24);
+    return std::uint32_t{p[0]} | (std::uint32_t{p[1]} << 8) | (std::uint32_t{p[2]} << 16) | (std::uint32_t{p[3]} << 24);
 }
 
 // Fills gp from a; the buffer must outlive the call.
@@ -112,8 +111,8 @@ struct Snapshot {
     bool irq, run, busy;
     bool operator==(const Snapshot& o) const
     {
-        return regs == o.regs && live == o.live && shadow == o.shadow && writes == o.writes &&
-               latches == o.latches && frames == o.frames && irq == o.irq && run == o.run && busy == o.busy;
+        return regs == o.regs && live == o.live && shadow == o.shadow && writes == o.writes && latches == o.latches &&
+               frames == o.frames && irq == o.irq && run == o.run && busy == o.busy;
     }
 };
 
@@ -375,7 +374,8 @@ TEST_CASE("map: settings-derived reset values come from the constructor's FrameS
         }
 }
 
-TEST_CASE("map: the constructor rejects reset values that are not whole ns, out of range or inconsistent", "[fpga][map]")
+TEST_CASE("map: the constructor rejects reset values that are not whole ns, out of range or inconsistent",
+          "[fpga][map]")
 {
     const FrameSettings good = prototype_frame_settings();
     auto with = [&](auto f) {
@@ -414,7 +414,8 @@ TEST_CASE("doc: docs/models/fpga_registers.md embeds the register table generate
 // Successful accesses
 // =============================================================================================
 
-TEST_CASE("access: a successful read is little-endian, OK, costs one 10 ns beat and clears dmi_allowed", "[fpga][access]")
+TEST_CASE("access: a successful read is little-endian, OK, costs one 10 ns beat and clears dmi_allowed",
+          "[fpga][access]")
 {
     RegisterBank bank = make_bank();
     tlm::tlm_generic_payload gp;
@@ -471,11 +472,11 @@ TEST_CASE("access: write_count counts applied writes only", "[fpga][access]")
     RegisterBank bank = make_bank();
     CHECK(bank.write_count() == 0);
     wr(bank, reg::T_ADJ_NS, 800'000);
-    wr(bank, reg::IRQ_STATUS, 0);           // applied (clears nothing)
-    rd(bank, reg::T_ADJ_NS);                // reads do not count
-    wr(bank, reg::ID, 1);                   // refused: RO
+    wr(bank, reg::IRQ_STATUS, 0);             // applied (clears nothing)
+    rd(bank, reg::T_ADJ_NS);                  // reads do not count
+    wr(bank, reg::ID, 1);                     // refused: RO
     wr(bank, reg::T_ADJ_NS, 4'000'000'001u);  // refused: range
-    wr(bank, 0x40, 1);                      // refused: unmapped
+    wr(bank, 0x40, 1);                        // refused: unmapped
     CHECK(bank.write_count() == 2);
     CHECK(bank.refused_count() == 3);
 }
@@ -489,8 +490,8 @@ TEST_CASE("error: an unmapped address gets TLM_ADDRESS_ERROR_RESPONSE and change
     RegisterBank bank = make_bank();
     dirty(bank);
     const Snapshot before = snap(bank);
-    for (sc_dt::uint64 addr : {sc_dt::uint64{reg::MAP_SIZE}, sc_dt::uint64{0x100}, sc_dt::uint64{1} << 32,
-                               ~sc_dt::uint64{3}}) {
+    for (sc_dt::uint64 addr :
+         {sc_dt::uint64{reg::MAP_SIZE}, sc_dt::uint64{0x100}, sc_dt::uint64{1} << 32, ~sc_dt::uint64{3}}) {
         INFO("address 0x" << std::hex << addr);
         for (auto cmd : {tlm::TLM_READ_COMMAND, tlm::TLM_WRITE_COMMAND, tlm::TLM_IGNORE_COMMAND}) {
             Access1 a = read_at(addr);
@@ -598,7 +599,8 @@ TEST_CASE("error: a data length other than 4 gets TLM_BURST_ERROR_RESPONSE and c
     CHECK(snap(bank) == before);
 }
 
-TEST_CASE("error: a streaming width below the length gets TLM_BURST_ERROR_RESPONSE and changes nothing", "[fpga][error]")
+TEST_CASE("error: a streaming width below the length gets TLM_BURST_ERROR_RESPONSE and changes nothing",
+          "[fpga][error]")
 {
     RegisterBank bank = make_bank();
     dirty(bank);
@@ -743,7 +745,8 @@ TEST_CASE("error: every kind of refused access, in sequence, leaves the bank exa
 // Range refusal
 // =============================================================================================
 
-TEST_CASE("range: an out-of-range value is refused: GENERIC_ERROR, ERR_RANGE, ERR_INFO, warning, value kept", "[fpga][range]")
+TEST_CASE("range: an out-of-range value is refused: GENERIC_ERROR, ERR_RANGE, ERR_INFO, warning, value kept",
+          "[fpga][range]")
 {
     sehdr::testing::expect_sc_report("sehdr/fpga/range");
     RegisterBank bank = make_bank();
@@ -762,8 +765,8 @@ TEST_CASE("range: an out-of-range value is refused: GENERIC_ERROR, ERR_RANGE, ER
     const auto w = rec.of_type("sehdr/fpga/range");
     REQUIRE(w.size() == 1);
     CHECK(w[0].severity == sc_core::SC_WARNING);
-    CHECK_THAT(w[0].msg, Catch::Contains("fpga.regs") && Catch::Contains("T_ADJ_NS") &&
-                             Catch::Contains("4000000001") && Catch::Contains("0 .. 4000000000"));
+    CHECK_THAT(w[0].msg, Catch::Contains("fpga.regs") && Catch::Contains("T_ADJ_NS") && Catch::Contains("4000000001") &&
+                             Catch::Contains("0 .. 4000000000"));
     CHECK(rec.warnings() == 1);
 }
 
@@ -836,7 +839,7 @@ TEST_CASE("clear_err: CTRL.CLEAR_ERR clears the sticky flags and ERR_INFO and re
     wr(bank, reg::T_ADJ_NS, 4'000'000'001u);     // refused: ERR_RANGE
     wr(bank, reg::PULSE_WIDTH_NS, 200'000'000);  // accepted (T_ADJ = 0: no pulse-width rule)
     wr(bank, reg::T_ADJ_NS, 100'000'000);        // accepted: now PULSE_WIDTH >= T_ADJ > 0
-    bank.latch_shadow(0);                      // ERR_CONSISTENCY
+    bank.latch_shadow(0);                        // ERR_CONSISTENCY
     REQUIRE(bank.peek(reg::STATUS) == (bits::STATUS_ERR_RANGE | bits::STATUS_ERR_CONSISTENCY));
     REQUIRE(bank.peek(reg::ERR_INFO) == reg::T_ADJ_NS);
     bank.frame_started();  // BUSY is not an error flag
@@ -904,7 +907,8 @@ TEST_CASE("shadow: a pulse width not below T_ADJ keeps the previous shadow, flag
     CHECK(bank.peek(reg::PULSE_WIDTH_NS) == 10'000u);
 }
 
-TEST_CASE("shadow: T_MAX plus readout beyond the frame period keeps the previous shadow, flags and warns", "[fpga][shadow]")
+TEST_CASE("shadow: T_MAX plus readout beyond the frame period keeps the previous shadow, flags and warns",
+          "[fpga][shadow]")
 {
     sehdr::testing::expect_sc_report("sehdr/fpga/consistency");
     RegisterBank bank = make_bank();
@@ -1007,7 +1011,8 @@ TEST_CASE("irq: irq_pending is FRAME_DONE and IRQ_EN", "[fpga][irq]")
 // Debug transport, peek, host link
 // =============================================================================================
 
-TEST_CASE("debug: transport_dbg reads any byte range of the map without side effects and refuses writes", "[fpga][debug]")
+TEST_CASE("debug: transport_dbg reads any byte range of the map without side effects and refuses writes",
+          "[fpga][debug]")
 {
     RegisterBank bank = make_bank();
     dirty(bank);
@@ -1057,8 +1062,8 @@ TEST_CASE("link: HostLinkParams transfer time is latency plus size over bandwidt
 TEST_CASE("bus: reads and writes through the sockets: OK, 10 ns per access annotated and consumed", "[fpga][bus]")
 {
     RegisterBank bank = make_bank();
-    const auto recs = run_on_bus(bank, {read_at(reg::ID), write_at(reg::T_ADJ_NS, 5'600'000),
-                                        read_at(reg::T_ADJ_NS), write_at(reg::CTRL, 0x3), read_at(reg::CTRL)});
+    const auto recs = run_on_bus(bank, {read_at(reg::ID), write_at(reg::T_ADJ_NS, 5'600'000), read_at(reg::T_ADJ_NS),
+                                        write_at(reg::CTRL, 0x3), read_at(reg::CTRL)});
     REQUIRE(recs.size() == 5);
     for (std::size_t i = 0; i < recs.size(); ++i) {
         INFO("access " << i);
@@ -1096,8 +1101,7 @@ TEST_CASE("bus: misaligned address -> TLM_ADDRESS_ERROR_RESPONSE, state unchange
 TEST_CASE("bus: write to a read-only register -> TLM_COMMAND_ERROR_RESPONSE, state unchanged", "[fpga][bus]")
 {
     RegisterBank bank = make_bank();
-    const auto recs =
-        run_on_bus(bank, {write_at(reg::ID, 0), write_at(reg::STATUS, 0), write_at(reg::FRAME_COUNT, 7)});
+    const auto recs = run_on_bus(bank, {write_at(reg::ID, 0), write_at(reg::STATUS, 0), write_at(reg::FRAME_COUNT, 7)});
     REQUIRE(recs.size() == 3);
     for (const auto& r : recs) check_refused_on_bus(r, tlm::TLM_COMMAND_ERROR_RESPONSE, true);
 }
@@ -1158,7 +1162,8 @@ TEST_CASE("bus: partial byte enables -> TLM_BYTE_ENABLE_ERROR_RESPONSE, state un
     for (const auto& r : recs) check_refused_on_bus(r, tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE, false);
 }
 
-TEST_CASE("bus: out-of-range write -> TLM_GENERIC_ERROR_RESPONSE, ERR_RANGE, ERR_INFO, warning, value kept", "[fpga][bus]")
+TEST_CASE("bus: out-of-range write -> TLM_GENERIC_ERROR_RESPONSE, ERR_RANGE, ERR_INFO, warning, value kept",
+          "[fpga][bus]")
 {
     sehdr::testing::expect_sc_report("sehdr/fpga/range");
     RegisterBank bank = make_bank();

@@ -104,8 +104,7 @@ TEST_CASE("non-globality falls as the pulse width grows and vanishes for a compl
     }
 }
 
-TEST_CASE("RC with a short pulse through the SystemC model: the tone curve is no longer global",
-          "[rc][system][metric]")
+TEST_CASE("RC with a short pulse through the SystemC model: the tone curve is no longer global", "[rc][system][metric]")
 {
     const auto I = half_lit_scene();
     const auto cfg = scene_config(5.6e-3, 1e-6);
@@ -149,8 +148,8 @@ TEST_CASE("RC with a long pulse through the SystemC model equals the ideal model
             worst_dv = std::max(worst_dv, dv);
             worst_ratio = std::max(worst_ratio, dv / bound);
         }
-    std::cout << "long pulse: P = " << P * 1e3 << " mV, t_tr <= " << t_tr * 1e6 << " us, max |dVpx| = " << worst_dv * 1e3
-              << " mV, worst fraction of the bound " << worst_ratio << "\n";
+    std::cout << "long pulse: P = " << P * 1e3 << " mV, t_tr <= " << t_tr * 1e6
+              << " us, max |dVpx| = " << worst_dv * 1e3 << " mV, worst fraction of the bound " << worst_ratio << "\n";
     CHECK(worst_ratio <= 1.0);
     CHECK(worst_dv < kLsb);  // in practice well inside one LSB
     const auto m = rc::testing::tone_curve_nonglobality(run.frames[0].vpx_v, I);
@@ -173,8 +172,8 @@ TEST_CASE("RC with T_adj = 0 is global adaptation: the ideal result within P/ā,
     const double P = quasi_static_amplitude(cfg, I);
     double worst_q = 0;
     for (double q : run.frames[0].q_s) worst_q = std::max(worst_q, std::abs(q - t_cross));
-    std::cout << "T_adj = 0: P = " << P * 1e3 << " mV, P/a_mean = " << P / a_mean * 1e6 << " us, max |q - t_cross| = "
-              << worst_q * 1e6 << " us\n";
+    std::cout << "T_adj = 0: P = " << P * 1e3 << " mV, P/a_mean = " << P / a_mean * 1e6
+              << " us, max |q - t_cross| = " << worst_q * 1e6 << " us\n";
     // Every node is the mean ramp plus its static offset p_i: it crosses at t_cross + p_i/ā.
     CHECK(worst_q <= P / a_mean * (1 + 1e-6) + 1e-12);
     CHECK(worst_q < 0.01 * t_cross);

@@ -57,7 +57,8 @@ TEST_CASE("FPGA pixel port: read, unmapped row, misaligned, wrong length and byt
         config::register_core_params(r, c);
         return c;
     }()});
-    sc::fpga_sequencer fpga("fpga", s, 8, 4, 8, sc_core::sc_time(1, sc_core::SC_US), sc_core::sc_time(1, sc_core::SC_US));
+    sc::fpga_sequencer fpga("fpga", s, 8, 4, 8, sc_core::sc_time(1, sc_core::SC_US),
+                            sc_core::sc_time(1, sc_core::SC_US));
     sc_core::sc_signal<bool> rst, gl, rd, irq, lin;
     sc_core::sc_signal<std::uint64_t> tmax;
     fpga.rst(rst);
@@ -78,12 +79,12 @@ TEST_CASE("FPGA pixel port: read, unmapped row, misaligned, wrong length and byt
         unsigned char row[16] = {1, 2, 3, 4, 5, 6, 7, 8};
         unsigned char be[8] = {0xff, 0xff, 0, 0xff, 0xff, 0xff, 0xff, 0xff};
         got.push_back(p.send(tlm::TLM_READ_COMMAND, 0, row, 8));
-        got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 4 * 8, row, 8));   // row 4 of 4
-        got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 3, row, 8));       // not a row start
-        got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 0, row, 16));      // two rows at once
+        got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 4 * 8, row, 8));             // row 4 of 4
+        got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 3, row, 8));                 // not a row start
+        got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 0, row, 16));                // two rows at once
         got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 0, row, 8, nullptr, 0, 4));  // streaming width 4
         got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 0, row, 8, be, 8));
-        got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 8, row, 8));       // row 1: fine
+        got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 8, row, 8));  // row 1: fine
     };
     sc_core::sc_start(sc_core::sc_time(1, sc_core::SC_MS));
     REQUIRE(got.size() == 7);
@@ -118,7 +119,7 @@ TEST_CASE("host frame port: transfers without metadata, reads, wrong sizes and b
         ext.info.width = 8;
         ext.info.height = 4;
         ext.info.bits = 8;
-        got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 0, frame.data(), 32));                    // no metadata
+        got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 0, frame.data(), 32));  // no metadata
         got.push_back(p.send(tlm::TLM_READ_COMMAND, 0, frame.data(), 32, nullptr, 0, 0, &ext));
         got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 0, frame.data(), 16, nullptr, 0, 0, &ext));
         got.push_back(p.send(tlm::TLM_WRITE_COMMAND, 0, frame.data(), 32, be, 4, 0, &ext));

@@ -50,12 +50,18 @@ TEST_CASE("VCD: a probe's buffer falls at its exact crossing time and its Vpx en
     REQUIRE(vcd.count("chip.probe.p0.buf"));
     std::uint64_t t0 = 0;
     for (const auto& c : vcd.at("RST"))
-        if (c.value == "0" && c.t > 0) { t0 = c.t; break; }
+        if (c.value == "0" && c.t > 0) {
+            t0 = c.t;
+            break;
+        }
     const double a = 2.345e-13 / (cfg.core.pixel.m * cfg.core.pixel.c_a_f);
     const double t_cross_ps = (cfg.core.pixel.v_reset_v - cfg.core.pixel.v_mid_v) / a * 1e12;
     std::uint64_t fall = 0;
     for (const auto& c : vcd.at("chip.probe.p0.buf"))
-        if (c.value == "0") { fall = c.t; break; }
+        if (c.value == "0") {
+            fall = c.t;
+            break;
+        }
     REQUIRE(fall > 0);
     CHECK(double(fall - t0) >= t_cross_ps);
     CHECK(double(fall - t0) - t_cross_ps <= 1.0);  // rounded up to the 1 ps resolution

@@ -173,7 +173,10 @@ TEST_CASE("VCD: inside a finite-RC pulse each probe's Va is sampled from the exa
     std::uint64_t rise = 0, fall = 0;
     for (const auto& c : vcd.at("GL_EN")) {
         if (c.t > 0 && c.value == "1" && rise == 0) rise = c.t;
-        if (rise && c.value == "0" && c.t > rise) { fall = c.t; break; }
+        if (rise && c.value == "0" && c.t > rise) {
+            fall = c.t;
+            break;
+        }
     }
     REQUIRE(rise > 0);
     REQUIRE(fall == rise + 40'000'000);

@@ -92,7 +92,8 @@ TEST_CASE("unknown builtin names and bad builtin parameters are refused naming t
 {
     SceneConfig cfg;
     cfg.file = "builtin:rooom";
-    CHECK_THROWS_WITH(make_stimulus(cfg, 32, 24), Contains("scene.file = builtin:rooom") && Contains("room, step_wedge"));
+    CHECK_THROWS_WITH(make_stimulus(cfg, 32, 24),
+                      Contains("scene.file = builtin:rooom") && Contains("room, step_wedge"));
     cfg.file = "builtin:step_wedge";
     cfg.builtin.steps = 40;
     CHECK_THROWS_WITH(make_stimulus(cfg, 32, 24), Contains("scene.builtin.steps = 40"));
@@ -115,6 +116,6 @@ TEST_CASE("span_db uses the positive entries and the quantile variant ignores ou
     CHECK(span_db(cv::Mat_<double>(2, 2, 0.0)) == 0.0);
     cv::Mat_<double> r(1, 1001);
     for (int i = 0; i <= 1000; ++i) r(0, i) = 1.0 + i;  // 1 .. 1001
-    r(0, 0) = 1e-9;                                      // one outlier
+    r(0, 0) = 1e-9;                                     // one outlier
     CHECK(span_db_quantile(r, 0.01, 0.99) == Approx(20 * std::log10(991.0 / 11.0)).epsilon(1e-12));
 }

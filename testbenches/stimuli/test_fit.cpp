@@ -27,8 +27,8 @@ TEST_CASE("resize conserves flux: sum x area ratio to 1e-12, down and up, any ra
 {
     const auto src = random_plane(37, 23, 3);
     const double sum_in = stimuli_test::plane_sum(src);
-    for (auto [w, h] : {std::pair{10, 7}, std::pair{17, 11}, std::pair{36, 23}, std::pair{100, 61},
-                        std::pair{1, 1}, std::pair{37, 5}}) {
+    for (auto [w, h] : {std::pair{10, 7}, std::pair{17, 11}, std::pair{36, 23}, std::pair{100, 61}, std::pair{1, 1},
+                        std::pair{37, 5}}) {
         const auto dst = resize_area(src, w, h);
         REQUIRE(dst.cols == w);
         REQUIRE(dst.rows == h);
@@ -111,7 +111,8 @@ TEST_CASE("sub-pixel window is the exact area mean of the shifted footprint", "[
     const double top = 0.75 * 0 + 0.25 * 4, bot = 0.75 * 16 + 0.25 * 20;
     CHECK(w(0, 0) == Approx(0.5 * top + 0.5 * bot).epsilon(1e-15));
     // Integer offsets are plain copies.
-    CHECK(stimuli_test::identical(window_area(src, 1.0, 1.0, 3, 2), cv::Mat_<double>(src(cv::Rect(1, 1, 3, 2)).clone())));
+    CHECK(
+        stimuli_test::identical(window_area(src, 1.0, 1.0, 3, 2), cv::Mat_<double>(src(cv::Rect(1, 1, 3, 2)).clone())));
 }
 
 TEST_CASE("fit contain: a portrait keeps its aspect, centred between unlit bars, flux conserved", "[stimuli][fit]")

@@ -18,15 +18,37 @@ TEST_CASE("every stimulus key is registered with its default and a description",
     Registry reg;
     SceneConfig c;
     register_scene_params(reg, c);
-    for (const char* k :
-         {"scene.file", "scene.units", "scene.fit", "scene.crop_x", "scene.crop_y", "scene.mean_photocurrent",
-          "scene.scale", "scene.seed", "scene.builtin.span_db", "scene.builtin.steps", "scene.builtin.log_sigma",
-          "scene.builtin.correlation", "scene.builtin.bright_fraction", "scene.builtin.texture", "pixel.pitch",
-          "pixel.fill_factor", "pixel.quantum_efficiency", "optics.f_number", "optics.transmission",
-          "optics.photon_flux_per_lux", "sequence.files", "sequence.illumination", "sequence.lights",
-          "sequence.spots", "sequence.pan", "sequence.flicker.depth", "sequence.flicker.frequency",
-          "sequence.flicker.segments", "sequence.flicker.t_offset", "sequence.frame_period",
-          "sequence.after_end"}) {
+    for (const char* k : {"scene.file",
+                          "scene.units",
+                          "scene.fit",
+                          "scene.crop_x",
+                          "scene.crop_y",
+                          "scene.mean_photocurrent",
+                          "scene.scale",
+                          "scene.seed",
+                          "scene.builtin.span_db",
+                          "scene.builtin.steps",
+                          "scene.builtin.log_sigma",
+                          "scene.builtin.correlation",
+                          "scene.builtin.bright_fraction",
+                          "scene.builtin.texture",
+                          "pixel.pitch",
+                          "pixel.fill_factor",
+                          "pixel.quantum_efficiency",
+                          "optics.f_number",
+                          "optics.transmission",
+                          "optics.photon_flux_per_lux",
+                          "sequence.files",
+                          "sequence.illumination",
+                          "sequence.lights",
+                          "sequence.spots",
+                          "sequence.pan",
+                          "sequence.flicker.depth",
+                          "sequence.flicker.frequency",
+                          "sequence.flicker.segments",
+                          "sequence.flicker.t_offset",
+                          "sequence.frame_period",
+                          "sequence.after_end"}) {
         INFO(k);
         const auto* p = reg.find(k);
         REQUIRE(p != nullptr);

@@ -131,8 +131,8 @@ TEST_CASE("8-bit images are refused as not linear, naming key and file", "[stimu
     const auto dir = sehdr::testing::scratch_dir("stim-8bit");
     const auto p = (dir / "g.png").string();
     REQUIRE(cv::imwrite(p, cv::Mat(4, 6, CV_8UC1, cv::Scalar(100))));
-    CHECK_THROWS_WITH(via_stimulus(p, 6, 4), Contains("scene.file") && Contains(p) && Contains("8-bit") &&
-                                                 Contains("not linear"));
+    CHECK_THROWS_WITH(via_stimulus(p, 6, 4),
+                      Contains("scene.file") && Contains(p) && Contains("8-bit") && Contains("not linear"));
 }
 
 TEST_CASE("signed 16-bit images are refused", "[stimuli][files][errors]")
@@ -188,8 +188,8 @@ TEST_CASE("negative samples are counted and the first is located with its channe
 TEST_CASE("missing, empty and truncated files are refused, naming key and file", "[stimuli][files][errors]")
 {
     const auto dir = sehdr::testing::scratch_dir("stim-bad-files");
-    CHECK_THROWS_WITH(via_stimulus(dir / "nope.exr", 6, 4), Contains("scene.file") && Contains("nope.exr") &&
-                                                                 Contains("does not exist"));
+    CHECK_THROWS_WITH(via_stimulus(dir / "nope.exr", 6, 4),
+                      Contains("scene.file") && Contains("nope.exr") && Contains("does not exist"));
     std::ofstream(dir / "empty.hdr").close();
     CHECK_THROWS_WITH(via_stimulus(dir / "empty.hdr", 6, 4), Contains("empty.hdr") && Contains("0 bytes"));
     CHECK_THROWS_WITH(via_stimulus(dir, 6, 4), Contains("not a regular file"));
@@ -204,8 +204,8 @@ TEST_CASE("missing, empty and truncated files are refused, naming key and file",
         const auto cut = dir / (std::string("cut.") + ext);
         stimuli_test::truncated_copy(dir / (std::string("full.") + ext), cut, 0.9);
         INFO(cut);
-        CHECK_THROWS_WITH(via_stimulus(cut, 64, 64), Contains("scene.file") && Contains(cut.string()) &&
-                                                         Contains("cannot decode"));
+        CHECK_THROWS_WITH(via_stimulus(cut, 64, 64),
+                          Contains("scene.file") && Contains(cut.string()) && Contains("cannot decode"));
     }
     std::ofstream(dir / "junk.exr") << "this is not an image";
     CHECK_THROWS_WITH(via_stimulus(dir / "junk.exr", 6, 4), Contains("junk.exr") && Contains("cannot decode"));
@@ -216,8 +216,8 @@ TEST_CASE("fit exact refuses a size mismatch naming both sizes", "[stimuli][file
     const auto dir = sehdr::testing::scratch_dir("stim-exact");
     const auto p = (dir / "m.exr").string();
     REQUIRE(cv::imwrite(p, pattern(CV_32F, 1.0)));
-    CHECK_THROWS_WITH(via_stimulus(p, 8, 4), Contains("scene.fit = exact") && Contains(p) && Contains("6x4") &&
-                                                 Contains("8x4"));
+    CHECK_THROWS_WITH(via_stimulus(p, 8, 4),
+                      Contains("scene.fit = exact") && Contains(p) && Contains("6x4") && Contains("8x4"));
 }
 
 TEST_CASE("an all-zero scene cannot be scaled in relative units", "[stimuli][files][errors]")
@@ -227,6 +227,6 @@ TEST_CASE("an all-zero scene cannot be scaled in relative units", "[stimuli][fil
     REQUIRE(cv::imwrite(p, cv::Mat(4, 6, CV_32F, cv::Scalar(0.0))));
     SceneConfig cfg;
     cfg.file = p;
-    CHECK_THROWS_WITH(make_stimulus(cfg, 6, 4), Contains("scene.units = relative") && Contains(p) &&
-                                                    Contains("all zero"));
+    CHECK_THROWS_WITH(make_stimulus(cfg, 6, 4),
+                      Contains("scene.units = relative") && Contains(p) && Contains("all zero"));
 }

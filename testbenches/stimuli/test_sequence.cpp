@@ -87,16 +87,15 @@ TEST_CASE("sequence frames of different sizes are refused", "[stimuli][sequence]
     const auto dir = write_frames("stim-seq-size", 2);
     REQUIRE(cv::imwrite((dir / "f_0001.exr").string(), cv::Mat(6, 9, CV_32F, cv::Scalar(1.0))));
     const SceneConfig c = photocurrent_files(dir, 2);
-    CHECK_THROWS_WITH(make_stimulus(c, 8, 6), Contains("sequence.files[1]") && Contains("9x6") &&
-                                                  Contains("scene.fit = exact"));
+    CHECK_THROWS_WITH(make_stimulus(c, 8, 6),
+                      Contains("sequence.files[1]") && Contains("9x6") && Contains("scene.fit = exact"));
 }
 
 TEST_CASE("bad file lists are refused naming the key", "[stimuli][sequence][errors]")
 {
     CHECK_THROWS_WITH(parse_files(YAML::Load("{pattern: 'a_%s.exr', count: 2}"), "r.yaml:4"),
                       Contains("sequence.files.pattern") && Contains("r.yaml:4"));
-    CHECK_THROWS_WITH(parse_files(YAML::Load("{pattern: 'a.exr', count: 2}"), "r.yaml:4"),
-                      Contains("exactly one %d"));
+    CHECK_THROWS_WITH(parse_files(YAML::Load("{pattern: 'a.exr', count: 2}"), "r.yaml:4"), Contains("exactly one %d"));
     CHECK_THROWS_WITH(parse_files(YAML::Load("{pattern: 'a%d.exr'}"), "r.yaml:4"),
                       Contains("sequence.files.count") && Contains("missing"));
     CHECK_THROWS_WITH(parse_files(YAML::Load("[a.exr, [b]]"), "r.yaml:4"), Contains("sequence.files[1]"));
@@ -106,8 +105,8 @@ TEST_CASE("bad file lists are refused naming the key", "[stimuli][sequence][erro
 
 TEST_CASE("illumination keyframes ramp linearly, logarithmically or in steps", "[stimuli][sequence]")
 {
-    Illumination il = parse_illumination(YAML::Load("{interpolation: linear, keys: [[2, 1.0], [6, 3.0], [7, 0.5]]}"),
-                                         "t");
+    Illumination il =
+        parse_illumination(YAML::Load("{interpolation: linear, keys: [[2, 1.0], [6, 3.0], [7, 0.5]]}"), "t");
     CHECK(illumination_gain(il, 0) == 1.0);  // held before the first key
     CHECK(illumination_gain(il, 4) == 2.0);
     CHECK(illumination_gain(il, 7) == 0.5);
@@ -165,10 +164,10 @@ TEST_CASE("a region light switches on and off at its frames", "[stimuli][sequenc
 TEST_CASE("region lights outside the array or with bad keys are refused", "[stimuli][sequence][errors]")
 {
     SceneConfig c;
-    c.sequence.lights = parse_lights(YAML::Load("[{rect: [0, 0, 2, 2], gain: 2}, {rect: [30, 0, 5, 5], gain: 2}]"),
-                                     "run.yaml:12");
-    CHECK_THROWS_WITH(make_stimulus(c, 32, 24), Contains("sequence.lights[1].rect") && Contains("run.yaml:12") &&
-                                                    Contains("32x24"));
+    c.sequence.lights =
+        parse_lights(YAML::Load("[{rect: [0, 0, 2, 2], gain: 2}, {rect: [30, 0, 5, 5], gain: 2}]"), "run.yaml:12");
+    CHECK_THROWS_WITH(make_stimulus(c, 32, 24),
+                      Contains("sequence.lights[1].rect") && Contains("run.yaml:12") && Contains("32x24"));
     CHECK_THROWS_WITH(parse_lights(YAML::Load("[{rect: [0, 0, 2, 2], gian: 2}]"), "r.yaml:2"),
                       Contains("sequence.lights[0].gian") && Contains("unknown key"));
     CHECK_THROWS_WITH(parse_lights(YAML::Load("[{rect: [0, 0, 2, 2], gain: 2, on: 5, off: 5}]"), "r"),
@@ -193,14 +192,14 @@ TEST_CASE("pan moves the crop window linearly, area-sampling sub-pixel steps", "
     const auto src = make_stimulus(c, 10, 10);
     CHECK(src->frame(0, 0.1).photocurrent_a(0, 0) == 1.0);
     CHECK(src->frame(20, 0.1).photocurrent_a(5, 9) == 40.0);
-    CHECK(src->frame(25, 0.1).photocurrent_a(5, 9) == 40.0);      // held after the end
+    CHECK(src->frame(25, 0.1).photocurrent_a(5, 9) == 40.0);        // held after the end
     CHECK(src->frame(1, 0.1).photocurrent_a(0, 0) == Approx(2.5));  // offset 1.5: mean of columns 1..2 (+1)
     c.fit = "resize";
     CHECK_THROWS_WITH(make_stimulus(c, 10, 10), Contains("sequence.pan") && Contains("scene.fit = crop"));
     c.fit = "crop";
     c.sequence.pan = parse_pan(YAML::Load("{from: [0, 0], to: [30.5, 0], frames: [0, 20]}"), "run.yaml:20");
-    CHECK_THROWS_WITH(make_stimulus(c, 10, 10), Contains("sequence.pan.to") && Contains("run.yaml:20") &&
-                                                    Contains("40x10"));
+    CHECK_THROWS_WITH(make_stimulus(c, 10, 10),
+                      Contains("sequence.pan.to") && Contains("run.yaml:20") && Contains("40x10"));
 }
 
 TEST_CASE("pan over a builtin scene generates a scene that holds the path", "[stimuli][sequence]")
@@ -238,8 +237,8 @@ TEST_CASE("a spot peaks at its centre pixel and adds peak/p0^2 in total", "[stim
 TEST_CASE("a moving spot travels linearly and is absent outside its frames", "[stimuli][sequence]")
 {
     SceneConfig c;
-    c.sequence.spots = parse_spots(YAML::Load("[{from: [10, 10], to: [50, 30], frames: [2, 6], sigma: 1, peak: 1e-6}]"),
-                                   "t");
+    c.sequence.spots =
+        parse_spots(YAML::Load("[{from: [10, 10], to: [50, 30], frames: [2, 6], sigma: 1, peak: 1e-6}]"), "t");
     const auto src = make_stimulus(c, 64, 48);
     const auto base = src->frame(0, 0.1).photocurrent_a;
     CHECK(stimuli_test::identical(src->frame(1, 0.1).photocurrent_a, base));

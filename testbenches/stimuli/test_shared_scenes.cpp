@@ -16,8 +16,8 @@ TEST_CASE("shared .hdr scenes load and span about what their README says", "[sti
     SKIP_WITHOUT_SHARED();
     const auto dir = sehdr::testing::shared_dir() / "scenes" / "hdr";
     // README: memorial ~110 dB, bottles ~95 dB (luminance, min>0 to max).
-    for (auto [name, w, h, lo, hi] : {std::tuple{"memorial_o876.hdr", 512, 768, 100.0, 125.0},
-                                      std::tuple{"bottles.hdr", 912, 684, 85.0, 110.0}}) {
+    for (auto [name, w, h, lo, hi] :
+         {std::tuple{"memorial_o876.hdr", 512, 768, 100.0, 125.0}, std::tuple{"bottles.hdr", 912, 684, 85.0, 110.0}}) {
         INFO(name);
         const auto l = load_scene_file((dir / name).string(), "scene.file");
         CHECK(l.cols == w);

@@ -50,8 +50,7 @@ void BM_tuner_frame(benchmark::State& state, const char* criterion, int bits, in
     TunerConfig cfg;
     cfg.criterion = criterion;
     cfg.histogram_threads = threads;
-    MetricsEngine engine(bits, cfg.histogram_bins, make_criterion(cfg.criterion),
-                         cfg.histogram_threads);
+    MetricsEngine engine(bits, cfg.histogram_bins, make_criterion(cfg.criterion), cfg.histogram_threads);
     auto policy = make_policy(cfg, static_cast<std::int64_t>(frame.total()), 100e-3, 0.0);
     FrameMetrics m;
     double t_adj = policy->initial_command_s();
@@ -79,8 +78,7 @@ void BM_tuner_policy(benchmark::State& state, const char* policy, int bits)
     const cv::Mat frame = realistic_frame(bits);
     TunerConfig cfg;
     cfg.policy = policy;
-    MetricsEngine engine(bits, cfg.histogram_bins, make_criterion(cfg.criterion),
-                         cfg.histogram_threads);
+    MetricsEngine engine(bits, cfg.histogram_bins, make_criterion(cfg.criterion), cfg.histogram_threads);
     auto p = make_policy(cfg, static_cast<std::int64_t>(frame.total()), 100e-3, 0.0);
     FrameMetrics m;
     double t_adj = p->initial_command_s();
@@ -168,21 +166,17 @@ const bool registered = [] {
                 ->ComputeStatistics("min", min_of);
     for (int bits : {8, 10})
         for (const char* c : {"corr", "emd", "ks", "flat", "equalize_hist"})
-            benchmark::RegisterBenchmark(("BM_tuner_criterion/" + std::string(c) + "_" +
-                                          std::to_string(bits) + "bit")
-                                             .c_str(),
-                                         [c, bits](benchmark::State& st) {
-                                             BM_tuner_criterion(st, c, bits);
-                                         })
+            benchmark::RegisterBenchmark(
+                ("BM_tuner_criterion/" + std::string(c) + "_" + std::to_string(bits) + "bit").c_str(),
+                [c, bits](benchmark::State& st) { BM_tuner_criterion(st, c, bits); })
                 ->Unit(benchmark::kMicrosecond)
                 ->ComputeStatistics("min", min_of);
     // Every policy of the registry's list, at 8 bits and (decision grid) 12 bits.
     for (int bits : {8, 12})
         for (const auto& name : sehdr::tuner::tuner_policy_names()) {
             const std::string n = name;
-            benchmark::RegisterBenchmark(
-                ("BM_tuner_policy/" + n + "_" + std::to_string(bits) + "bit").c_str(),
-                [n, bits](benchmark::State& st) { BM_tuner_policy(st, n.c_str(), bits); })
+            benchmark::RegisterBenchmark(("BM_tuner_policy/" + n + "_" + std::to_string(bits) + "bit").c_str(),
+                                         [n, bits](benchmark::State& st) { BM_tuner_policy(st, n.c_str(), bits); })
                 ->Unit(benchmark::kMicrosecond)
                 ->UseRealTime()
                 ->ComputeStatistics("min", min_of);
@@ -196,9 +190,8 @@ const bool registered = [] {
     }
     // One calcHist call (tuner.histogram_threads = 1): the paper's single-threaded way.
     for (int bits : {8, 10})
-        benchmark::RegisterBenchmark(
-            ("BM_tuner_frame/corr_" + std::to_string(bits) + "bit_1thread").c_str(),
-            [bits](benchmark::State& st) { BM_tuner_frame(st, "corr", bits, 1); })
+        benchmark::RegisterBenchmark(("BM_tuner_frame/corr_" + std::to_string(bits) + "bit_1thread").c_str(),
+                                     [bits](benchmark::State& st) { BM_tuner_frame(st, "corr", bits, 1); })
             ->Unit(benchmark::kMicrosecond)
             ->UseRealTime()
             ->ComputeStatistics("min", min_of);

@@ -30,8 +30,7 @@ inline std::vector<tuner::Observation> observations(const std::vector<CsvRow>& r
 {
     std::vector<tuner::Observation> obs;
     for (const auto& r : rows)
-        obs.push_back({std::stoll(r.at("frame")), num(r, "t_adj_s"), std::stoll(r.at("sat_pixels")),
-                       num(r, "corr")});
+        obs.push_back({std::stoll(r.at("frame")), num(r, "t_adj_s"), std::stoll(r.at("sat_pixels")), num(r, "corr")});
     return obs;
 }
 

@@ -29,8 +29,7 @@ void check_bits_independent(const std::string& policy)
     CHECK(t8.back() > 0.0);
     for (int bits : {10, 12}) {
         INFO(bits << " bits");
-        const auto rb =
-            run_frames("bits" + std::to_string(bits) + "-" + policy, set + std::to_string(bits));
+        const auto rb = run_frames("bits" + std::to_string(bits) + "-" + policy, set + std::to_string(bits));
         CHECK(t_adj_sequence(rb) == t8);
         for (std::size_t i = 0; i < rb.size(); ++i) {
             INFO("frame " << i);

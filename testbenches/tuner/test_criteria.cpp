@@ -13,9 +13,9 @@
 #include <limits>
 
 using namespace sehdr::tuner;
+using Catch::Matchers::Contains;
 using sehdr::tuner::test::hist_one_bin;
 using sehdr::tuner::test::hist_row;
-using Catch::Matchers::Contains;
 
 namespace {
 // Pearson correlation of the pinned CDF with the ideal, in double, from scratch.
@@ -31,8 +31,7 @@ double pinned_corr_by_hand(const std::vector<double>& h)
     mx /= b + 1, my /= b + 1;
     double sxy = 0, sxx = 0, syy = 0;
     for (int j = 0; j <= b; ++j)
-        sxy += (x[j] - mx) * (y[j] - my), sxx += (x[j] - mx) * (x[j] - mx),
-            syy += (y[j] - my) * (y[j] - my);
+        sxy += (x[j] - mx) * (y[j] - my), sxx += (x[j] - mx) * (x[j] - mx), syy += (y[j] - my) * (y[j] - my);
     return sxy / std::sqrt(sxx * syy);
 }
 
@@ -72,8 +71,7 @@ TEST_CASE("corr: two spikes at the ends, worked by hand (B = 4)", "[tuner][crite
     CHECK(c.evaluate(hist_row({50, 0, 0, 50})) == Approx(2.0 / std::sqrt(5.0)).epsilon(1e-6));
 }
 
-TEST_CASE("corr: equals the Pearson correlation of the pinned CDF computed from scratch",
-          "[tuner][criterion]")
+TEST_CASE("corr: equals the Pearson correlation of the pinned CDF computed from scratch", "[tuner][criterion]")
 {
     cv::RNG rng(7);
     std::vector<double> h(256);
@@ -128,10 +126,10 @@ TEST_CASE("flat (literal): compareHist with a flat histogram is 1.0 whatever the
     cv::RNG rng(3);
     cv::Mat noise(256, 1, CV_32F);
     rng.fill(noise, cv::RNG::UNIFORM, 0, 600);
-    noise *= 76800.0 / cv::sum(noise)[0];  // any image of QVGA size...
+    noise *= 76800.0 / cv::sum(noise)[0];             // any image of QVGA size...
     cv::Mat all_sat = hist_one_bin(256, 255, 76800);  // ...fully saturated,
     cv::Mat black = hist_one_bin(256, 0, 76800);      // ...black,
-    cv::Mat spikes = cv::Mat::zeros(256, 1, CV_32F);   // ...two spikes,
+    cv::Mat spikes = cv::Mat::zeros(256, 1, CV_32F);  // ...two spikes,
     spikes.at<float>(0) = spikes.at<float>(255) = 38400;
     cv::Mat flat(256, 1, CV_32F, cv::Scalar(300));  // ...or the ideal itself
     // The flat ideal has zero variance; OpenCV returns 1.0 when the variance
@@ -152,8 +150,8 @@ TEST_CASE("flat and equalize_hist (literal): 1.0 on every histogram of the B = 4
 {
     LiteralFlatCorrelation f;
     LiteralEqualizeHistCorrelation e;
-    for (const cv::Mat& h : {hist_row({5, 5, 5, 5}), hist_one_bin(4, 0, 20), hist_one_bin(4, 2, 20),
-                             hist_row({10, 0, 0, 10})}) {
+    for (const cv::Mat& h :
+         {hist_row({5, 5, 5, 5}), hist_one_bin(4, 0, 20), hist_one_bin(4, 2, 20), hist_row({10, 0, 0, 10})}) {
         CHECK(f.evaluate(h) == 1.0);
         CHECK(e.evaluate(h) == Approx(1.0).margin(1e-12));
     }
@@ -163,8 +161,8 @@ TEST_CASE("equalized_histogram reproduces cv::equalizeHist", "[tuner][criterion]
 {
     cv::RNG rng(11);
     cv::Mat img(240, 320, CV_8U);
-    rng.fill(img, cv::RNG::NORMAL, 90, 25);              // a dim, narrow histogram
-    img(cv::Rect(200, 40, 80, 60)).setTo(255);           // and a saturated window
+    rng.fill(img, cv::RNG::NORMAL, 90, 25);     // a dim, narrow histogram
+    img(cv::Rect(200, 40, 80, 60)).setTo(255);  // and a saturated window
     cv::Mat eq;
     cv::equalizeHist(img, eq);
     const cv::Mat h = hist_of(img), expected = hist_of(eq);
@@ -179,8 +177,7 @@ TEST_CASE("equalized_histogram reproduces cv::equalizeHist", "[tuner][criterion]
     CHECK(got.at<float>(77) == 100.0f);
 }
 
-TEST_CASE("equalize_hist (literal): the worst images score the maximum 1.0",
-          "[tuner][criterion][degenerate]")
+TEST_CASE("equalize_hist (literal): the worst images score the maximum 1.0", "[tuner][criterion][degenerate]")
 {
     LiteralEqualizeHistCorrelation e;
     // A constant image is its own equalization.
@@ -199,11 +196,9 @@ TEST_CASE("equalize_hist (literal): the worst images score the maximum 1.0",
     CHECK(e.evaluate(spread) < 0.5);
 }
 
-TEST_CASE("make_criterion: every name builds its criterion, an unknown one names the key",
-          "[tuner][criterion]")
+TEST_CASE("make_criterion: every name builds its criterion, an unknown one names the key", "[tuner][criterion]")
 {
-    for (const char* n : {"corr", "emd", "ks", "flat", "equalize_hist"})
-        CHECK(make_criterion(n)->name() == n);
+    for (const char* n : {"corr", "emd", "ks", "flat", "equalize_hist"}) CHECK(make_criterion(n)->name() == n);
     CHECK_THROWS_WITH(make_criterion("chisq"), Contains("tuner.criterion") && Contains("chisq"));
     CHECK_THROWS_AS(make_criterion("chisq"), sehdr::config::ConfigError);
 }
@@ -211,9 +206,9 @@ TEST_CASE("make_criterion: every name builds its criterion, an unknown one names
 TEST_CASE("criteria refuse malformed histograms", "[tuner][criterion]")
 {
     PinnedCdfCorrelation c;
-    CHECK_THROWS_AS(c.evaluate(cv::Mat::zeros(4, 1, CV_32F)), std::invalid_argument);   // empty
-    CHECK_THROWS_AS(c.evaluate(cv::Mat::ones(4, 1, CV_64F)), std::invalid_argument);    // type
-    CHECK_THROWS_AS(c.evaluate(cv::Mat::ones(4, 4, CV_32F)), std::invalid_argument);    // 2-D
-    CHECK_THROWS_AS(c.evaluate(cv::Mat::ones(1, 1, CV_32F)), std::invalid_argument);    // B < 2
-    CHECK_THROWS_AS(c.evaluate(hist_row({1, -1, 3})), std::invalid_argument);           // < 0
+    CHECK_THROWS_AS(c.evaluate(cv::Mat::zeros(4, 1, CV_32F)), std::invalid_argument);  // empty
+    CHECK_THROWS_AS(c.evaluate(cv::Mat::ones(4, 1, CV_64F)), std::invalid_argument);   // type
+    CHECK_THROWS_AS(c.evaluate(cv::Mat::ones(4, 4, CV_32F)), std::invalid_argument);   // 2-D
+    CHECK_THROWS_AS(c.evaluate(cv::Mat::ones(1, 1, CV_32F)), std::invalid_argument);   // B < 2
+    CHECK_THROWS_AS(c.evaluate(hist_row({1, -1, 3})), std::invalid_argument);          // < 0
 }

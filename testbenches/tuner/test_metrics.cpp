@@ -50,8 +50,7 @@ TEST_CASE("10-bit: calcHist with 64 bins equals a hand count of code/16", "[tune
     CHECK(m.sat_pixels == 5);
 }
 
-TEST_CASE("8-bit: saturated pixels are the top code only, with fine and coarse bins",
-          "[tuner][metrics]")
+TEST_CASE("8-bit: saturated pixels are the top code only, with fine and coarse bins", "[tuner][metrics]")
 {
     cv::Mat img(24, 32, CV_8U, cv::Scalar(100));
     img(cv::Rect(0, 0, 10, 3)).setTo(255);  // 30 saturated
@@ -85,8 +84,7 @@ TEST_CASE("10-bit: saturated pixels are code 1023, not 1022 nor 255", "[tuner][m
     CHECK(e8.measure(img8).sat_pixels == 16);
 }
 
-TEST_CASE("measure: corr is the configured criterion on the calcHist histogram",
-          "[tuner][metrics]")
+TEST_CASE("measure: corr is the configured criterion on the calcHist histogram", "[tuner][metrics]")
 {
     const cv::Mat img = pattern<std::uint8_t>(64, 32, 200, CV_8U, 255, 40);
     MetricsEngine e(8, 0, make_criterion("emd"));
@@ -132,8 +130,7 @@ TEST_CASE("MetricsEngine: bad bin counts name tuner.histogram_bins", "[tuner][me
 {
     CHECK_THROWS_WITH(MetricsEngine(8, 512, make_criterion("corr")),
                       Contains("tuner.histogram_bins") && Contains("512"));
-    CHECK_THROWS_WITH(MetricsEngine(8, 100, make_criterion("corr")),
-                      Contains("tuner.histogram_bins"));
+    CHECK_THROWS_WITH(MetricsEngine(8, 100, make_criterion("corr")), Contains("tuner.histogram_bins"));
     CHECK_THROWS_AS(MetricsEngine(8, 1, make_criterion("corr")), sehdr::config::ConfigError);
     CHECK(MetricsEngine(10, 0, make_criterion("corr")).bins() == 256);  // the 8-bit grid
     CHECK(MetricsEngine(10, 1024, make_criterion("corr")).bins() == 1024);
@@ -142,8 +139,7 @@ TEST_CASE("MetricsEngine: bad bin counts name tuner.histogram_bins", "[tuner][me
     CHECK_THROWS_AS(MetricsEngine(8, 0, nullptr), std::invalid_argument);
 }
 
-TEST_CASE("measure: row bands in parallel give the same histogram as one calcHist call",
-          "[tuner][metrics]")
+TEST_CASE("measure: row bands in parallel give the same histogram as one calcHist call", "[tuner][metrics]")
 {
     cv::RNG rng(9);
     cv::Mat img(241, 321, CV_16U);  // odd sizes: bands of unequal height
@@ -164,8 +160,7 @@ TEST_CASE("measure: row bands in parallel give the same histogram as one calcHis
     MetricsEngine autob(8, 0, make_criterion("corr"), 0);
     CHECK(autob.bands_for(320 * 240) == std::min(2, std::max(1, cv::getNumThreads())));
     CHECK(autob.bands_for(1000) == 1);
-    CHECK_THROWS_WITH(MetricsEngine(8, 0, make_criterion("corr"), -1),
-                      Contains("tuner.histogram_threads"));
+    CHECK_THROWS_WITH(MetricsEngine(8, 0, make_criterion("corr"), -1), Contains("tuner.histogram_threads"));
 }
 
 namespace {
@@ -182,8 +177,10 @@ cv::Mat frame_at_bits(const cv::Mat_<double>& x, int bits)
     for (int y = 0; y < x.rows; ++y)
         for (int i = 0; i < x.cols; ++i) {
             const int c = code_of(x(y, i), bits);
-            if (bits <= 8) codes.at<std::uint8_t>(y, i) = static_cast<std::uint8_t>(c);
-            else codes.at<std::uint16_t>(y, i) = static_cast<std::uint16_t>(c);
+            if (bits <= 8)
+                codes.at<std::uint8_t>(y, i) = static_cast<std::uint8_t>(c);
+            else
+                codes.at<std::uint16_t>(y, i) = static_cast<std::uint16_t>(c);
         }
     return codes;
 }
@@ -243,8 +240,7 @@ TEST_CASE("decision grid: the same voltages at 8, 10, 12, 14 and 16 bits give th
     }
 }
 
-TEST_CASE("decision grid: each code's count is split over the 8-bit levels it overlaps",
-          "[tuner][metrics][bits]")
+TEST_CASE("decision grid: each code's count is split over the 8-bit levels it overlaps", "[tuner][metrics][bits]")
 {
     // 12 bits, one pixel per code: the code intervals [k − 1/2, k + 1/2]·255/4095
     // tile the signal axis, so every interior 8-bit level receives exactly its

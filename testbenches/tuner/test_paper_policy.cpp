@@ -17,10 +17,7 @@ constexpr std::int64_t k_pixels = 320 * 240;
 constexpr double k_dt = 800e-6, k_tmax = 100e-3;
 const double k_ninf = -std::numeric_limits<double>::infinity();
 
-PaperPolicy paper(const TunerConfig& c = {}, double t_max = k_tmax)
-{
-    return PaperPolicy(c, k_pixels, t_max);
-}
+PaperPolicy paper(const TunerConfig& c = {}, double t_max = k_tmax) { return PaperPolicy(c, k_pixels, t_max); }
 Observation obs(double t, std::int64_t sat, double corr, std::int64_t frame = 0)
 {
     return Observation{frame, t, sat, corr};
@@ -50,8 +47,7 @@ TEST_CASE("paper: the initial state is the flowchart's init", "[tuner][policy]")
     CHECK_FALSE(p.locked());
 }
 
-TEST_CASE("paper: an improving frame records it and steps T_adj by delta_t_adj",
-          "[tuner][policy]")
+TEST_CASE("paper: an improving frame records it and steps T_adj by delta_t_adj", "[tuner][policy]")
 {
     PaperPolicy p = paper();
     // First frame: any sat < W*H + 1 and any corr > -inf improves.
@@ -70,8 +66,7 @@ TEST_CASE("paper: an improving frame records it and steps T_adj by delta_t_adj",
     CHECK(d1.prev_corr == 0.25);
 }
 
-TEST_CASE("paper: T_adj is a multiple of delta_t_adj, not a sum of rounded additions",
-          "[tuner][policy]")
+TEST_CASE("paper: T_adj is a multiple of delta_t_adj, not a sum of rounded additions", "[tuner][policy]")
 {
     PaperPolicy p = paper();
     double t = 0;
@@ -79,8 +74,7 @@ TEST_CASE("paper: T_adj is a multiple of delta_t_adj, not a sum of rounded addit
     CHECK(t == 7 * 800e-6);  // exactly the paper's 5.6 ms optimum value
 }
 
-TEST_CASE("paper: the first non-improving frame stops at the last improving T_adj",
-          "[tuner][policy]")
+TEST_CASE("paper: the first non-improving frame stops at the last improving T_adj", "[tuner][policy]")
 {
     PaperPolicy p = paper();
     const auto scene = peaked_scene(k_dt, 7);
@@ -97,7 +91,7 @@ TEST_CASE("paper: the first non-improving frame stops at the last improving T_ad
     CHECK(stop.phase == sehdr::tuner::Phase::locked);
     CHECK(stop.next_t_adj_s == Approx(5.6e-3));
     CHECK(stop.t_prev_s == Approx(5.6e-3));
-    CHECK(stop.prev_sat == 5000 - 600 * 7);            // metrics of the optimum, not of
+    CHECK(stop.prev_sat == 5000 - 600 * 7);                // metrics of the optimum, not of
     CHECK(stop.prev_corr == Approx(0.97).epsilon(1e-12));  // the rejected frame
 }
 
@@ -113,8 +107,7 @@ TEST_CASE("paper: sat down but corr down also stops (both must improve)", "[tune
     CHECK(q.observe(obs(k_dt, 3001, 0.99)).event == "stop");  // corr up, sat up
 }
 
-TEST_CASE("paper: strict comparisons stop on equal sat, non_strict carries on",
-          "[tuner][policy]")
+TEST_CASE("paper: strict comparisons stop on equal sat, non_strict carries on", "[tuner][policy]")
 {
     PaperPolicy strict = paper();
     strict.observe(obs(0.0, 500, 0.90));
@@ -131,8 +124,7 @@ TEST_CASE("paper: strict comparisons stop on equal sat, non_strict carries on",
     CHECK(looser.observe(obs(k_dt, 500, 0.90)).event == "improve");
 }
 
-TEST_CASE("paper: locked holds T_adj and, by default, the optimum's metrics",
-          "[tuner][policy]")
+TEST_CASE("paper: locked holds T_adj and, by default, the optimum's metrics", "[tuner][policy]")
 {
     PaperPolicy p = locked_at_5p6ms();
     // Small changes (noise): no restart, reference stays at the optimum's metrics.
@@ -144,8 +136,7 @@ TEST_CASE("paper: locked holds T_adj and, by default, the optimum's metrics",
     CHECK(d.prev_corr == Approx(0.97));
 }
 
-TEST_CASE("paper: locked_tracking = track refreshes prev_* with every locked frame",
-          "[tuner][policy]")
+TEST_CASE("paper: locked_tracking = track refreshes prev_* with every locked frame", "[tuner][policy]")
 {
     TunerConfig c;
     c.locked_tracking = "track";
@@ -183,10 +174,9 @@ TEST_CASE("paper: hold (default) restarts on the same slow drift", "[tuner][poli
     CHECK(frames == 2);
 }
 
-TEST_CASE("paper: sat up and corr down together restart from the init state",
-          "[tuner][policy]")
+TEST_CASE("paper: sat up and corr down together restart from the init state", "[tuner][policy]")
 {
-    PaperPolicy p = locked_at_5p6ms();  // prev_sat 800, prev_corr 0.97
+    PaperPolicy p = locked_at_5p6ms();                      // prev_sat 800, prev_corr 0.97
     const Decision d = p.observe(obs(5.6e-3, 961, 0.775));  // > 1.2*800, < 0.8*0.97
     CHECK(d.event == "restart");
     CHECK(d.phase == sehdr::tuner::Phase::tuning);
@@ -212,8 +202,7 @@ TEST_CASE("paper: a restart needs both changes, either alone holds", "[tuner][po
     CHECK(q.observe(obs(5.6e-3, 5000, 0.97)).event == "restart");
 }
 
-TEST_CASE("paper: T_adj is capped at T_max, the literal flowchart stops one frame later",
-          "[tuner][policy]")
+TEST_CASE("paper: T_adj is capped at T_max, the literal flowchart stops one frame later", "[tuner][policy]")
 {
     PaperPolicy p = paper({}, 2.0e-3);  // T_max = 2 ms: steps 0, 0.8, 1.6, then 2.0
     CHECK(p.observe(obs(0.0, 900, 0.1)).event == "improve");
@@ -231,8 +220,7 @@ TEST_CASE("paper: T_adj is capped at T_max, the literal flowchart stops one fram
     CHECK(s.next_t_adj_s == 2.0e-3);
 }
 
-TEST_CASE("paper: cap_stops locks at T_max on the first improving frame there",
-          "[tuner][policy]")
+TEST_CASE("paper: cap_stops locks at T_max on the first improving frame there", "[tuner][policy]")
 {
     TunerConfig c;
     c.cap_stops = true;
@@ -247,8 +235,7 @@ TEST_CASE("paper: cap_stops locks at T_max on the first improving frame there",
     CHECK(d.prev_sat == 600);
 }
 
-TEST_CASE("paper: no saturation at all locks at T_adj = 0 after two frames",
-          "[tuner][policy]")
+TEST_CASE("paper: no saturation at all locks at T_adj = 0 after two frames", "[tuner][policy]")
 {
     PaperPolicy p = paper();
     const Decision d0 = p.observe(obs(0.0, 0, 0.90));  // 0 < W*H + 1: improves
@@ -261,8 +248,7 @@ TEST_CASE("paper: no saturation at all locks at T_adj = 0 after two frames",
     CHECK(d1.prev_corr == 0.90);
 }
 
-TEST_CASE("paper: locked with prev_sat = 0, one saturated pixel plus a corr drop restarts",
-          "[tuner][policy]")
+TEST_CASE("paper: locked with prev_sat = 0, one saturated pixel plus a corr drop restarts", "[tuner][policy]")
 {
     PaperPolicy p = paper();
     p.observe(obs(0.0, 0, 0.90));
@@ -272,8 +258,7 @@ TEST_CASE("paper: locked with prev_sat = 0, one saturated pixel plus a corr drop
     CHECK(p.observe(obs(0.0, 1, 0.71)).event == "restart");
 }
 
-TEST_CASE("paper: non_strict sat lets a scene without saturation tune on corr",
-          "[tuner][policy]")
+TEST_CASE("paper: non_strict sat lets a scene without saturation tune on corr", "[tuner][policy]")
 {
     TunerConfig c;
     c.sat_compare = "non_strict";
@@ -291,8 +276,7 @@ TEST_CASE("paper: non_strict sat lets a scene without saturation tune on corr",
     CHECK(t == Approx(3 * k_dt));
 }
 
-TEST_CASE("paper: a frame captured with another T_adj is pending and changes nothing",
-          "[tuner][policy]")
+TEST_CASE("paper: a frame captured with another T_adj is pending and changes nothing", "[tuner][policy]")
 {
     PaperPolicy p = paper();
     p.observe(obs(0.0, 5000, 0.5));  // now evaluating 0.8 ms
@@ -361,8 +345,7 @@ TEST_CASE("paper: one- and two-frame write delay and repeated frames settle on t
     }
 }
 
-TEST_CASE("paper: stale_frames = evaluate stops early under a one-frame delay",
-          "[tuner][policy][timing]")
+TEST_CASE("paper: stale_frames = evaluate stops early under a one-frame delay", "[tuner][policy][timing]")
 {
     TunerConfig c;
     c.stale_frames = "evaluate";
@@ -374,8 +357,7 @@ TEST_CASE("paper: stale_frames = evaluate stops early under a one-frame delay",
     CHECK(r.decisions.back().next_t_adj_s == 0.0);
 }
 
-TEST_CASE("paper: frames captured with a non-zero start value are pending until 0 lands",
-          "[tuner][policy][timing]")
+TEST_CASE("paper: frames captured with a non-zero start value are pending until 0 lands", "[tuner][policy][timing]")
 {
     auto p = make_policy(TunerConfig{}, k_pixels, k_tmax, 3e-3);
     CHECK(p->initial_command_s() == 0.0);

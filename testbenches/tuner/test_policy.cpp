@@ -38,8 +38,7 @@ TEST_CASE("make_policy: builds the configured policy and validates first", "[tun
     CHECK_THROWS_WITH(make_policy(bad, k_pixels, 100e-3, 0.0), Contains("tuner.k1"));
     TunerConfig unknown;
     unknown.policy = "gradient";
-    CHECK_THROWS_WITH(make_policy(unknown, k_pixels, 100e-3, 0.0),
-                      Contains("tuner.policy") && Contains("gradient"));
+    CHECK_THROWS_WITH(make_policy(unknown, k_pixels, 100e-3, 0.0), Contains("tuner.policy") && Contains("gradient"));
     CHECK_THROWS_AS(make_policy(TunerConfig{}, 0, 100e-3, 0.0), std::invalid_argument);
     CHECK_THROWS_AS(make_policy(TunerConfig{}, k_pixels, 0.0, 0.0), std::invalid_argument);
 }

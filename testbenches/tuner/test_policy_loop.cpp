@@ -26,8 +26,7 @@ void check_replay(const std::string& policy)
         CHECK(num(rows[i], "next_t_adj_s") == Approx(dec[i].next_t_adj_s).margin(1e-9));
         // No write delay by default: frame i+1 is captured with frame i's decision
         // (register resolution 1 ns).
-        if (i + 1 < rows.size())
-            CHECK(num(rows[i + 1], "t_adj_s") == Approx(dec[i].next_t_adj_s).margin(1e-9));
+        if (i + 1 < rows.size()) CHECK(num(rows[i + 1], "t_adj_s") == Approx(dec[i].next_t_adj_s).margin(1e-9));
         locks += dec[i].event == "stop";
         restarts += dec[i].event == "restart";
     }
@@ -43,17 +42,8 @@ void check_replay(const std::string& policy)
 
 }  // namespace
 
-TEST_CASE("closed loop: from_previous writes its own replay", "[loop][policy]")
-{
-    check_replay("from_previous");
-}
+TEST_CASE("closed loop: from_previous writes its own replay", "[loop][policy]") { check_replay("from_previous"); }
 
-TEST_CASE("closed loop: dynamic_step writes its own replay", "[loop][policy]")
-{
-    check_replay("dynamic_step");
-}
+TEST_CASE("closed loop: dynamic_step writes its own replay", "[loop][policy]") { check_replay("dynamic_step"); }
 
-TEST_CASE("closed loop: golden writes its own replay", "[loop][policy]")
-{
-    check_replay("golden");
-}
+TEST_CASE("closed loop: golden writes its own replay", "[loop][policy]") { check_replay("golden"); }

@@ -40,8 +40,10 @@ Scene hump_scene(double t_best_ms)
     return [t_best_ms](double t_s) {
         const double t = t_s * 1e3;
         double f = 0.0;  // saturated fraction
-        if (t < 4.0) f = 0.05 + 0.03 * t / 4.0;
-        else if (t < 20.0) f = 0.08 * (20.0 - t) / 16.0;
+        if (t < 4.0)
+            f = 0.05 + 0.03 * t / 4.0;
+        else if (t < 20.0)
+            f = 0.08 * (20.0 - t) / 16.0;
         const double corr = 0.9 - 0.4 * std::pow(std::log(1.0 + t) - std::log(1.0 + t_best_ms), 2.0) / 10.0;
         return std::pair<std::int64_t, double>{std::llround(f * k_pixels), corr};
     };
@@ -90,8 +92,7 @@ TEST_CASE("policy names: every name builds its policy, name() round-trips", "[tu
     }
     TunerConfig bad = cfg_for("golden");
     bad.sat_weight = -1.0;
-    CHECK_THROWS_WITH(make_policy(bad, k_pixels, k_tmax, 0.0),
-                      Catch::Matchers::Contains("tuner.sat_weight"));
+    CHECK_THROWS_WITH(make_policy(bad, k_pixels, k_tmax, 0.0), Catch::Matchers::Contains("tuner.sat_weight"));
 }
 
 TEST_CASE("hump: paper locks at T_adj = 0, golden reaches the far optimum", "[tuner][search]")
@@ -143,8 +144,7 @@ TEST_CASE("dynamic_step: a far optimum in O(log) frames, fixed step in O(n)", "[
     CHECK(settle_index(rf) >= 75);  // one step per frame
 }
 
-TEST_CASE("min_gain: a flat optimum locks where J first comes within min_gain of it",
-          "[tuner][search]")
+TEST_CASE("min_gain: a flat optimum locks where J first comes within min_gain of it", "[tuner][search]")
 {
     const Scene s = peak_scene(60.0);
     const double best = best_objective(s);
@@ -159,8 +159,7 @@ TEST_CASE("min_gain: a flat optimum locks where J first comes within min_gain of
     }
 }
 
-TEST_CASE("no limit cycle: with metric noise every search policy locks once and holds",
-          "[tuner][search]")
+TEST_CASE("no limit cycle: with metric noise every search policy locks once and holds", "[tuner][search]")
 {
     // Deterministic noise on both metrics, far below the restart thresholds
     // (k1 = 1.2, k2 = 0.8) but above the differences between neighbouring
@@ -268,8 +267,7 @@ TEST_CASE("T_max: probes never exceed it, and an optimum at T_max locks there", 
     }
 }
 
-TEST_CASE("search policies: pending frames change nothing; the objective is corr - w*sat/N",
-          "[tuner][search]")
+TEST_CASE("search policies: pending frames change nothing; the objective is corr - w*sat/N", "[tuner][search]")
 {
     TunerConfig c = cfg_for("dynamic_step");
     c.sat_weight = 2.0;

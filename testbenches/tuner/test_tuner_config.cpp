@@ -7,8 +7,8 @@
 #include <cmath>
 
 using namespace sehdr::tuner;
-using sehdr::config::ConfigError;
 using Catch::Matchers::Contains;
+using sehdr::config::ConfigError;
 
 TEST_CASE("TunerConfig defaults are the paper's values and validate", "[tuner][config]")
 {
@@ -49,8 +49,7 @@ TEST_CASE("validate_tuner: k2 outside (0, 1) names tuner.k2", "[tuner][config]")
     }
 }
 
-TEST_CASE("validate_tuner: non-positive delta_t_adj names tuner.delta_t_adj",
-          "[tuner][config]")
+TEST_CASE("validate_tuner: non-positive delta_t_adj names tuner.delta_t_adj", "[tuner][config]")
 {
     for (double d : {0.0, -800e-6, std::nan(""), static_cast<double>(INFINITY)}) {
         TunerConfig c;
@@ -59,8 +58,7 @@ TEST_CASE("validate_tuner: non-positive delta_t_adj names tuner.delta_t_adj",
     }
 }
 
-TEST_CASE("validate_tuner: bins and tolerance are checked, naming their keys",
-          "[tuner][config]")
+TEST_CASE("validate_tuner: bins and tolerance are checked, naming their keys", "[tuner][config]")
 {
     TunerConfig c;
     c.histogram_bins = 300;
@@ -91,8 +89,7 @@ TEST_CASE("validate_tuner: unknown choice strings name their keys", "[tuner][con
     CHECK_THROWS_WITH(validate_tuner(c), Contains("tuner.stale_frames"));
 }
 
-TEST_CASE("register_tuner_params: every key has its default, unit and description",
-          "[tuner][config]")
+TEST_CASE("register_tuner_params: every key has its default, unit and description", "[tuner][config]")
 {
     sehdr::config::Registry reg;
     TunerConfig c;
@@ -100,11 +97,10 @@ TEST_CASE("register_tuner_params: every key has its default, unit and descriptio
     register_tuner_params(reg, c);
     CHECK(c.k1 == 1.2);
     for (const char* key :
-         {"tuner.policy", "tuner.delta_t_adj", "tuner.k1", "tuner.k2", "tuner.criterion",
-          "tuner.histogram_bins", "tuner.histogram_threads", "tuner.locked_tracking", "tuner.cap_stops",
-          "tuner.sat_compare", "tuner.corr_compare", "tuner.restart_rule",
-          "tuner.stale_frames", "tuner.t_adj_match_tolerance", "tuner.sat_weight",
-          "tuner.min_gain"}) {
+         {"tuner.policy", "tuner.delta_t_adj", "tuner.k1", "tuner.k2", "tuner.criterion", "tuner.histogram_bins",
+          "tuner.histogram_threads", "tuner.locked_tracking", "tuner.cap_stops", "tuner.sat_compare",
+          "tuner.corr_compare", "tuner.restart_rule", "tuner.stale_frames", "tuner.t_adj_match_tolerance",
+          "tuner.sat_weight", "tuner.min_gain"}) {
         INFO(key);
         const auto* p = reg.find(key);
         REQUIRE(p != nullptr);
@@ -115,12 +111,11 @@ TEST_CASE("register_tuner_params: every key has its default, unit and descriptio
     CHECK(reg.find("tuner.criterion")->choices().size() == 5);
     // The policy list is one list: the registry's choices are tuner_policy_names().
     CHECK(reg.find("tuner.policy")->choices() == tuner_policy_names());
-    CHECK(tuner_policy_names() == std::vector<std::string>{"fixed", "paper", "from_previous",
-                                                           "dynamic_step", "golden"});
+    CHECK(tuner_policy_names() ==
+          std::vector<std::string>{"fixed", "paper", "from_previous", "dynamic_step", "golden"});
 }
 
-TEST_CASE("register_tuner_params: --set values land in the struct, bad ones name the key",
-          "[tuner][config]")
+TEST_CASE("register_tuner_params: --set values land in the struct, bad ones name the key", "[tuner][config]")
 {
     sehdr::config::Registry reg;
     TunerConfig c;

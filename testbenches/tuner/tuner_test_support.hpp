@@ -57,8 +57,8 @@ struct LoopRecord {
 // frame n is applied from frame n + 1 + delay_frames on (delay 0 = the write
 // lands before the next frame starts).  `repeat` lists frame numbers the FPGA
 // delivers twice (same capture, same T_adj).
-inline LoopRecord run_loop(Policy& policy, const Scene& scene, int frames, int delay_frames,
-                           double initial_t_adj_s, const std::vector<int>& repeat = {})
+inline LoopRecord run_loop(Policy& policy, const Scene& scene, int frames, int delay_frames, double initial_t_adj_s,
+                           const std::vector<int>& repeat = {})
 {
     LoopRecord r;
     std::map<int, double> writes;  // frame index -> value latched at its start

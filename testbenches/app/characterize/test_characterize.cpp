@@ -1,8 +1,8 @@
 // The EMVA 1288 testbench against the analytic figures (one simulation per TEST_CASE).
-#include "app/full_config.hpp"
-#include "config/param_registry.hpp"
-#include "app/subprocess.hpp"
 #include "app/characterize_command.hpp"
+#include "app/full_config.hpp"
+#include "app/subprocess.hpp"
+#include "config/param_registry.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -33,7 +33,8 @@ app::FullConfig small_config(int bits, bool mismatch, int w = 64, int h = 48)
 
 }  // namespace
 
-TEST_CASE("characterize at 12 bit: K and QE within 3 percent, saturation within 5 percent of the analytic values", "[noise][emva]")
+TEST_CASE("characterize at 12 bit: K and QE within 3 percent, saturation within 5 percent of the analytic values",
+          "[noise][emva]")
 {
     // 128 x 96 pixels: each point's variance is known to sqrt(2/N) = 1.3 %,
     // so the fitted K to well under 3 %.
@@ -76,7 +77,8 @@ TEST_CASE("characterize at 12 bit: K and QE within 3 percent, saturation within 
     CHECK(r.dark_noise_analytic_e == Approx(std::sqrt(kt_e * kt_e + rd_e * rd_e + dark_e)).epsilon(0.01));
 }
 
-TEST_CASE("characterize with mismatch: PRNU and DSNU seen, emva1288 descriptor, histograms and plots written", "[noise][emva][files]")
+TEST_CASE("characterize with mismatch: PRNU and DSNU seen, emva1288 descriptor, histograms and plots written",
+          "[noise][emva][files]")
 {
     auto c = small_config(10, true);
     const auto dir = std::filesystem::temp_directory_path() / ("sehdr_char_" + std::to_string(getpid()));
@@ -121,13 +123,15 @@ TEST_CASE("characterize with mismatch: PRNU and DSNU seen, emva1288 descriptor, 
     }
     sehdr::app::SpawnOptions opt;
     opt.stdout_file = opt.stderr_file = dir / "plot.log";
-    const auto res = sehdr::app::run_process({"/usr/bin/python3", std::string(SEHDR_SOURCE_DIR) + "/scripts/plot_characterization.py",
+    const auto res = sehdr::app::run_process({"/usr/bin/python3",
+                                              std::string(SEHDR_SOURCE_DIR) + "/scripts/plot_characterization.py",
                                               (dir / "characterization.json").string(), dir.string()},
                                              opt);
     std::ifstream log(dir / "plot.log");
     INFO(std::string((std::istreambuf_iterator<char>(log)), {}));
     REQUIRE(res.ok());
-    for (const char* png : {"photon_transfer.png", "snr.png", "responsivity.png", "nonuniformity.png", "hdr_dynamic_range.png"}) {
+    for (const char* png :
+         {"photon_transfer.png", "snr.png", "responsivity.png", "nonuniformity.png", "hdr_dynamic_range.png"}) {
         INFO(png);
         CHECK(std::filesystem::file_size(dir / png) > 10000);
     }

@@ -2,10 +2,10 @@
 // (EMVA1288/emva1288, GPL-3.0, in ../shared/tools/emva1288): the reference is
 // only run, on the series the project exports, never linked or copied.  Skipped
 // with a message on a fresh clone without ../shared.  One simulation per TEST_CASE.
+#include "app/characterize_command.hpp"
 #include "app/full_config.hpp"
 #include "app/subprocess.hpp"
 #include "config/param_registry.hpp"
-#include "app/characterize_command.hpp"
 #include "noise/emva_analysis.hpp"
 #include "sc_test_support.hpp"
 
@@ -30,13 +30,13 @@ fs::path reference_src()
     return {};
 }
 
-#define SKIP_WITHOUT_REFERENCE()                                                                    \
-    do {                                                                                            \
-        if (reference_src().empty()) {                                                              \
-            WARN("SKIPPED: ../shared/tools/emva1288 (or /usr/bin/python3) is absent; this test "    \
-                 "compares with the EMVA 1288 reference implementation");                           \
-            return;                                                                                 \
-        }                                                                                           \
+#define SKIP_WITHOUT_REFERENCE()                                                                                       \
+    do {                                                                                                               \
+        if (reference_src().empty()) {                                                                                 \
+            WARN("SKIPPED: ../shared/tools/emva1288 (or /usr/bin/python3) is absent; this test "                       \
+                 "compares with the EMVA 1288 reference implementation");                                              \
+            return;                                                                                                    \
+        }                                                                                                              \
     } while (0)
 
 // Runs scripts/compare_emva_reference.py (the reference on the exported
@@ -51,10 +51,10 @@ json run_reference(const fs::path& dir, const app::Characterization& c)
     app::SpawnOptions opt;
     opt.stdout_file = opt.stderr_file = dir / "reference.log";
     opt.timeout = std::chrono::seconds(300);
-    const auto res = app::run_process({"/usr/bin/python3", std::string(SEHDR_SOURCE_DIR) + "/scripts/compare_emva_reference.py",
-                                       reference_src().string(), dir.string(), "--json",
-                                       (dir / "reference.json").string()},
-                                      opt);
+    const auto res =
+        app::run_process({"/usr/bin/python3", std::string(SEHDR_SOURCE_DIR) + "/scripts/compare_emva_reference.py",
+                          reference_src().string(), dir.string(), "--json", (dir / "reference.json").string()},
+                         opt);
     std::ifstream log(dir / "reference.log");
     const std::string text((std::istreambuf_iterator<char>(log)), {});
     INFO("compare_emva_reference.py (" << res.describe() << "):\n" << text);
@@ -68,8 +68,8 @@ void check_against_reference(const app::Characterization& c, const json& ref)
 {
     const json& j = c.json;
     INFO("reference: " << ref.dump());
-    INFO("sehdr: K " << c.K_dn_per_e << ", sat " << c.saturation_e << " e-, dark " << c.dark_noise_e
-                     << " e-, DR " << j["dynamic_range_db"]);
+    INFO("sehdr: K " << c.K_dn_per_e << ", sat " << c.saturation_e << " e-, dark " << c.dark_noise_e << " e-, DR "
+                     << j["dynamic_range_db"]);
     // The tolerances of the contract...
     CHECK(c.K_dn_per_e == Approx(double(ref["K"])).epsilon(0.05));
     CHECK(c.saturation_e == Approx(double(ref["u_e_sat"])).epsilon(0.10));
@@ -104,7 +104,8 @@ app::FullConfig prototype()
 
 }  // namespace
 
-TEST_CASE("characterize prototype (8 bit, quantization-limited): the standard's figures equal the reference's", "[noise][emva][reference]")
+TEST_CASE("characterize prototype (8 bit, quantization-limited): the standard's figures equal the reference's",
+          "[noise][emva][reference]")
 {
     SKIP_WITHOUT_REFERENCE();
     const auto dir = testing::scratch_dir("emva-ref-prototype");
@@ -115,7 +116,8 @@ TEST_CASE("characterize prototype (8 bit, quantization-limited): the standard's 
     fs::remove_all(dir);
 }
 
-TEST_CASE("characterize at 12 bit with mismatch (not quantization-limited): the figures equal the reference's", "[noise][emva][reference]")
+TEST_CASE("characterize at 12 bit with mismatch (not quantization-limited): the figures equal the reference's",
+          "[noise][emva][reference]")
 {
     SKIP_WITHOUT_REFERENCE();
     config::Registry reg;
@@ -137,7 +139,8 @@ TEST_CASE("characterize at 12 bit with mismatch (not quantization-limited): the 
     fs::remove_all(dir);
 }
 
-TEST_CASE("characterize prototype: the quantization-corrected K and dark noise recover the analytic values", "[noise][emva]")
+TEST_CASE("characterize prototype: the quantization-corrected K and dark noise recover the analytic values",
+          "[noise][emva]")
 {
     // Runs without the reference: the project's own estimates against the
     // closed-form gain and noise budget of the model (docs section 3.3).
@@ -160,7 +163,9 @@ TEST_CASE("characterize prototype: the quantization-corrected K and dark noise r
     CHECK(s.find(" 0 e-") == std::string::npos);
 }
 
-TEST_CASE("characterize 8 bit without mismatch: the quantization-aware fit is exact where the standard is 30 percent off", "[noise][emva]")
+TEST_CASE(
+    "characterize 8 bit without mismatch: the quantization-aware fit is exact where the standard is 30 percent off",
+    "[noise][emva]")
 {
     // Uniform pixels (normal level spread assumption holds exactly): the fit
     // recovers the closed-form gain and noise budget to the sample's accuracy.

@@ -30,8 +30,8 @@ TEST_CASE("compare: every technique on the default scenario, contract columns an
     const auto rows = read_csv((out / "compare.csv").string());
     std::map<std::string, CsvRow> t;
     for (const auto& row : rows) t[row.at("technique")] = row;
-    for (const char* name : {"global", "paper", "fixed_best", "multi_exposure", "multi_exposure_debevec", "dual_exposure",
-                             "tonemap_reinhard", "tonemap_drago", "tonemap_mantiuk"}) {
+    for (const char* name : {"global", "paper", "fixed_best", "multi_exposure", "multi_exposure_debevec",
+                             "dual_exposure", "tonemap_reinhard", "tonemap_drago", "tonemap_mantiuk"}) {
         INFO(name);
         REQUIRE(t.count(name) == 1);
         CHECK(std::filesystem::exists(out / (std::string(name) + ".png")));
@@ -65,8 +65,8 @@ TEST_CASE("compare: every technique on the default scenario, contract columns an
     CHECK(t["tonemap_drago"].at("captures") == "0");
     CHECK(t["tonemap_drago"].at("energy_j") == "nan");
     const double e1 = num(t["global"], "energy_j");
-    CHECK(num(t["multi_exposure"], "energy_j") > 2.5 * e1);   // three readouts
-    CHECK(num(t["dual_exposure"], "energy_j") > 1.5 * e1);    // two readouts
+    CHECK(num(t["multi_exposure"], "energy_j") > 2.5 * e1);                          // three readouts
+    CHECK(num(t["dual_exposure"], "energy_j") > 1.5 * e1);                           // two readouts
     CHECK(num(t["paper"], "energy_to_result_j") > 2 * num(t["paper"], "energy_j"));  // frames to the lock
     // Every tuner policy other than `fixed` appears (enumerated from the registry).
     std::ifstream jf(out / "compare.json");
@@ -82,7 +82,8 @@ TEST_CASE("compare: every technique on the default scenario, contract columns an
 TEST_CASE("compare: bad options exit 2 and write nothing", "[compare][cli]")
 {
     const auto dir = scratch_dir("compare-bad");
-    for (const std::string& bad : std::vector<std::string>{"--exposure-ratios 0,1", "--dual-ratio 0.5", "--grid 1", "--stack " + dir.string(),
+    for (const std::string& bad :
+         std::vector<std::string>{"--exposure-ratios 0,1", "--dual-ratio 0.5", "--grid 1", "--stack " + dir.string(),
                                   "--display-gamma 0", "--set tuner.polcy=paper"}) {
         INFO(bad);
         const auto r = run_cli("compare --quiet " + bad + " --out " + (dir / "out").string());

@@ -23,12 +23,11 @@ nlohmann::json summary(const std::filesystem::path& out)
     return nlohmann::json::parse(f);
 }
 
-const std::string small_cfg =
-    "array: {width: 64, height: 48}\n"
-    "pixel: {v_mid: 1.0}\n"
-    "tuner: {policy: fixed}\n"
-    "run: {frames: 2}\n"
-    "output: {plots: false, png_every: 0}\n";
+const std::string small_cfg = "array: {width: 64, height: 48}\n"
+                              "pixel: {v_mid: 1.0}\n"
+                              "tuner: {policy: fixed}\n"
+                              "run: {frames: 2}\n"
+                              "output: {plots: false, png_every: 0}\n";
 
 }  // namespace
 

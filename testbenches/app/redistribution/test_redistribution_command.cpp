@@ -58,8 +58,7 @@ TEST_CASE("testbench writes the contract CSV and JSON and the residual falls mon
     CHECK(j.at("r_on_ohm").get<double>() == 10e3);
     CHECK(j.at("c_a_f").get<double>() == 20e-15);
     // No temporaries left behind.
-    for (const auto& e : fs::directory_iterator(dir / "out"))
-        CHECK(e.path().filename().string().front() != '.');
+    for (const auto& e : fs::directory_iterator(dir / "out")) CHECK(e.path().filename().string().front() != '.');
 }
 
 TEST_CASE("testbench rejects bad arguments with a ConfigError naming the flag and key")
@@ -86,7 +85,9 @@ TEST_CASE("testbench into an unwritable directory fails clearly and writes nothi
 {
     const auto dir = sehdr::testing::scratch_dir("rc-testbench-ro");
     // A regular file where the directory should be: cannot be created.
-    { std::ofstream(dir / "blocker") << "x"; }
+    {
+        std::ofstream(dir / "blocker") << "x";
+    }
     RedistributionArgs a{16, 12, 10e3, 20e-15, (dir / "blocker" / "out").string()};
     CHECK_THROWS_WITH(run_redistribution(a), Catch::Contains("--out"));
     CHECK_FALSE(fs::exists(dir / "blocker" / "out"));

@@ -2,8 +2,8 @@
 
 #include "app/subprocess.hpp"
 
-#include <fstream>
 #include <fcntl.h>
+#include <fstream>
 #include <spawn.h>
 #include <sstream>
 #include <sys/wait.h>
@@ -53,8 +53,7 @@ pid_t start_sehdr(const std::vector<std::string>& args, const fs::path& log)
 int wait_sehdr(pid_t pid)
 {
     int st = 0;
-    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-    }
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {}
     if (WIFEXITED(st)) return WEXITSTATUS(st);
     if (WIFSIGNALED(st)) return 128 + WTERMSIG(st);
     return -1;
@@ -96,10 +95,7 @@ std::string read_file(const fs::path& p)
     return ss.str();
 }
 
-void write_file(const fs::path& p, const std::string& s)
-{
-    std::ofstream(p, std::ios::binary) << s;
-}
+void write_file(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 
 std::vector<std::string> small_run(const fs::path& cfg_dir, const fs::path& out, bool plots)
 {

@@ -12,9 +12,9 @@
 namespace sehdr::testing {
 
 struct Run {
-    int exit_code = -1;   // -1 when killed by a signal
+    int exit_code = -1;  // -1 when killed by a signal
     int signal = 0;
-    std::string output;   // stdout + stderr
+    std::string output;  // stdout + stderr
 };
 
 // sehdr ARGS... with `extra_env` added to the environment.

@@ -12,9 +12,9 @@ namespace {
 
 struct Case {
     std::string name;
-    std::string yaml;                 // config file contents ("" = no --config)
-    std::vector<std::string> extra;   // more arguments
-    std::vector<std::string> mention; // the message names these
+    std::string yaml;                  // config file contents ("" = no --config)
+    std::vector<std::string> extra;    // more arguments
+    std::vector<std::string> mention;  // the message names these
 };
 
 const std::string small = "array: {width: 16, height: 12}\nrun: {frames: 1}\noutput: {plots: false}\n";
@@ -42,7 +42,8 @@ void expect_refused(const Case& c)
 
 }  // namespace
 
-TEST_CASE("YAML structure: duplicate keys and two documents and wrong types inside lists and maps", "[reliability][input]")
+TEST_CASE("YAML structure: duplicate keys and two documents and wrong types inside lists and maps",
+          "[reliability][input]")
 {
     for (const Case& c : std::vector<Case>{
              {"dupkey", small + "pixel: {v_mid: 0.9}\npixel: {v_mid: 1.0}\n", {}, {"duplicate key 'pixel'"}},
@@ -51,10 +52,18 @@ TEST_CASE("YAML structure: duplicate keys and two documents and wrong types insi
              {"enddoc", small + "...\npixel: {v_mid: 0.9}\n", {}, {"c.yaml:4", "second YAML document"}},
              {"stray-comma", ",\n", {}, {"c.yaml", "top level must be a map"}},
              {"stray-comma2", "\"x\", y\n", {}, {"c.yaml"}},
-             {"probe-type", small_no_output + "output:\n  probes: [{name: a, x: {b: 1}, y: 2}]\n", {}, {"output.probes[0]"}},
-             {"probe-dup", small_no_output + "output:\n  probes: [{name: a, x: 1, y: 2}, {name: a, x: 3, y: 4}]\n", {},
+             {"probe-type",
+              small_no_output + "output:\n  probes: [{name: a, x: {b: 1}, y: 2}]\n",
+              {},
+              {"output.probes[0]"}},
+             {"probe-dup",
+              small_no_output + "output:\n  probes: [{name: a, x: 1, y: 2}, {name: a, x: 3, y: 4}]\n",
+              {},
               {"output.probes[1]", "used twice"}},
-             {"probe-empty", small_no_output + "output:\n  probes: [{name: '', x: 1, y: 2}]\n", {}, {"output.probes[0]", "empty"}},
+             {"probe-empty",
+              small_no_output + "output:\n  probes: [{name: '', x: 1, y: 2}]\n",
+              {},
+              {"output.probes[0]", "empty"}},
              {"lights-type", small + "sequence:\n  lights: [{rect: {a: 1}, gain: 2}]\n", {}, {"sequence.lights"}},
              {"illum-type", small + "sequence:\n  illumination: {keys: [[0, {x: 1}]]}\n", {}, {"sequence.illumination"}},
              {"section", small + "pixl: {v_mid: 0.9}\n", {}, {"unknown section 'pixl'", "did you mean section 'pixel'"}},

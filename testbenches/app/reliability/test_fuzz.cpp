@@ -22,12 +22,67 @@ namespace fs = std::filesystem;
 namespace {
 
 // Tokens that steer mutations towards the parser's edges.
-const std::vector<std::string> tokens = {
-    "{", "}", "[", "]", ":", ",", "-", "---", "\n", "  ", "'", "\"", "&a", "*a", "!!str", "~", "null", "nan", ".inf",
-    "-.inf", "1e308", "-1e308", "1e-320", "0", "-1", "2147483648", "9223372036854775808", "abc", "true",
-    "array", "width", "pixel", "v_mid", "sequence", "lights", "rect", "probes", "name", "x", "y", "keys",
-    "flicker", "frequency", "segments", "spots", "sigma", "peak", "pan", "files", "pattern", "count", "%d",
-    "<<", "? ", "|", ">", "#", "\t", "\xff", "\xc3\x28", std::string(1, '\0')};
+const std::vector<std::string> tokens = {"{",
+                                         "}",
+                                         "[",
+                                         "]",
+                                         ":",
+                                         ",",
+                                         "-",
+                                         "---",
+                                         "\n",
+                                         "  ",
+                                         "'",
+                                         "\"",
+                                         "&a",
+                                         "*a",
+                                         "!!str",
+                                         "~",
+                                         "null",
+                                         "nan",
+                                         ".inf",
+                                         "-.inf",
+                                         "1e308",
+                                         "-1e308",
+                                         "1e-320",
+                                         "0",
+                                         "-1",
+                                         "2147483648",
+                                         "9223372036854775808",
+                                         "abc",
+                                         "true",
+                                         "array",
+                                         "width",
+                                         "pixel",
+                                         "v_mid",
+                                         "sequence",
+                                         "lights",
+                                         "rect",
+                                         "probes",
+                                         "name",
+                                         "x",
+                                         "y",
+                                         "keys",
+                                         "flicker",
+                                         "frequency",
+                                         "segments",
+                                         "spots",
+                                         "sigma",
+                                         "peak",
+                                         "pan",
+                                         "files",
+                                         "pattern",
+                                         "count",
+                                         "%d",
+                                         "<<",
+                                         "? ",
+                                         "|",
+                                         ">",
+                                         "#",
+                                         "\t",
+                                         "\xff",
+                                         "\xc3\x28",
+                                         std::string(1, '\0')};
 
 std::string mutate(std::string s, std::mt19937_64& rng)
 {
@@ -91,7 +146,9 @@ TEST_CASE("fuzz: mutated YAML configs and --set values end in a valid config or 
             INFO(m);
             CHECK_FALSE(m.empty());
         } catch (const std::exception& e) {
-            INFO("iteration " << i << ": " << e.what() << "\n--- --set ---\n" << assignment << "\n--- input ---\n" << yaml);
+            INFO("iteration " << i << ": " << e.what() << "\n--- --set ---\n"
+                              << assignment << "\n--- input ---\n"
+                              << yaml);
             FAIL("an exception other than ConfigError");
         }
     }
@@ -127,8 +184,9 @@ TEST_CASE("fuzz: mutated and truncated scene files end in a plane or a ConfigErr
         std::string bytes = read_file(seed);
         switch (rng() % 3) {
         case 0: bytes.resize(rng() % bytes.size()); break;  // truncated
-        case 1:  // bytes flipped, mostly in the header
-            for (int k = 0; k < 1 + int(rng() % 6); ++k) bytes[rng() % std::min<std::size_t>(bytes.size(), 96)] = char(rng());
+        case 1:                                             // bytes flipped, mostly in the header
+            for (int k = 0; k < 1 + int(rng() % 6); ++k)
+                bytes[rng() % std::min<std::size_t>(bytes.size(), 96)] = char(rng());
             break;
         default:  // a header field set to a huge value
             for (int k = 0; k < 4; ++k) bytes[8 + rng() % std::min<std::size_t>(bytes.size() - 8, 64)] = char(0x7f);

@@ -11,8 +11,8 @@ TEST_CASE("paths holding quotes and $(...) run no shell command and plots still 
     const auto dir = fresh_dir("inject");
     const fs::path pwned = dir / "PWNED";
     // Each quoting style a shell-quoted command line could be broken out of.
-    const fs::path out = dir / ("q'$(touch " + pwned.string() + ")'\"`touch " + pwned.string() + "`\"; touch " +
-                                pwned.string() + " #");
+    const fs::path out =
+        dir / ("q'$(touch " + pwned.string() + ")'\"`touch " + pwned.string() + "`\"; touch " + pwned.string() + " #");
     auto args = small_run(dir, out / "o", true);
     args.push_back("--vcd");
     args.push_back("v'$(touch " + pwned.string() + ")'.vcd");
@@ -25,12 +25,14 @@ TEST_CASE("paths holding quotes and $(...) run no shell command and plots still 
     CHECK(fs::exists(out / "o" / ("v'$(touch " + pwned.string() + ")'.vcd")));
 }
 
-TEST_CASE("a failing plot script fails the run with a message and exit 1 and nothing committed", "[reliability][security]")
+TEST_CASE("a failing plot script fails the run with a message and exit 1 and nothing committed",
+          "[reliability][security]")
 {
     const auto dir = fresh_dir("plotfail");
     // Python runs sitecustomize at start-up: this one makes the plot script fail.
     fs::create_directories(dir / "py");
-    write_file(dir / "py" / "sitecustomize.py", "import os, sys\nsys.stderr.write('injected plot failure\\n')\nsys.stderr.flush()\nos._exit(3)\n");
+    write_file(dir / "py" / "sitecustomize.py",
+               "import os, sys\nsys.stderr.write('injected plot failure\\n')\nsys.stderr.flush()\nos._exit(3)\n");
     const auto out = dir / "out";
     fs::create_directories(out);
     write_file(out / "old.txt", "previous run");

@@ -53,7 +53,8 @@ TEST_CASE("VCD display samples: the derived per-frame limit is exact and names t
     const auto r = check_config(dir, yaml, above);
     INFO(r.output);
     CHECK(r.exit_code == 2);
-    for (const char* m : {"output.vcd_samples_per_frame", "sequencer.t_max", "sequencer.frame_period", "1.1e+05", "100000"})
+    for (const char* m :
+         {"output.vcd_samples_per_frame", "sequencer.t_max", "sequencer.frame_period", "1.1e+05", "100000"})
         CHECK_THAT(r.output, Catch::Contains(m));
     CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
 
@@ -62,17 +63,20 @@ TEST_CASE("VCD display samples: the derived per-frame limit is exact and names t
     INFO(tiny.output);
     CHECK(tiny.exit_code == 2);
     CHECK_THAT(tiny.output, Catch::Contains("4.4e+07 display samples per frame"));
-    CHECK(check_config(dir, yaml, {"output.vcd=v.vcd", "sequencer.t_max=1e-6", "output.vcd_samples_per_frame=0"}).exit_code == 0);
+    CHECK(check_config(dir, yaml, {"output.vcd=v.vcd", "sequencer.t_max=1e-6", "output.vcd_samples_per_frame=0"})
+              .exit_code == 0);
     CHECK(check_config(dir, yaml, {"output.vcd=", "sequencer.t_max=1e-6"}).exit_code == 0);
 }
 
-TEST_CASE("RC switches with mismatch on a single row or column: refused up front naming the keys; without mismatch it runs",
-          "[reliability][limits]")
+TEST_CASE(
+    "RC switches with mismatch on a single row or column: refused up front naming the keys; without mismatch it runs",
+    "[reliability][limits]")
 {
     const auto dir = fresh_dir("rc1d");
     for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1, 8}, {8, 1}, {1, 1}}) {
-        const auto r = check_config(dir, small, {"array.width=" + std::to_string(w), "array.height=" + std::to_string(h),
-                                                 "switches.model=rc", "mismatch.enabled=true"});
+        const auto r = check_config(dir, small,
+                                    {"array.width=" + std::to_string(w), "array.height=" + std::to_string(h),
+                                     "switches.model=rc", "mismatch.enabled=true"});
         INFO(w << "x" << h << ": " << r.output);
         CHECK(r.exit_code == 2);
         for (const char* m : {"switches.model = rc", "mismatch.enabled = true", "array.width", "array.height"})
@@ -84,9 +88,13 @@ TEST_CASE("RC switches with mismatch on a single row or column: refused up front
          {std::vector<std::string>{"switches.model=rc", "mismatch.enabled=false"},
           std::vector<std::string>{"switches.model=ideal", "mismatch.enabled=true"}}) {
         write_file(dir / "c.yaml", small);
-        std::vector<std::string> args{"run", "--quiet", "--config", (dir / "c.yaml").string(), "--out",
-                                      (dir / "out").string(), "--set", "array.width=1", "--set", "array.height=8",
-                                      "--set", "tuner.policy=fixed", "--set", "sequencer.t_adj=1e-3"};
+        std::vector<std::string> args{"run",      "--quiet",
+                                      "--config", (dir / "c.yaml").string(),
+                                      "--out",    (dir / "out").string(),
+                                      "--set",    "array.width=1",
+                                      "--set",    "array.height=8",
+                                      "--set",    "tuner.policy=fixed",
+                                      "--set",    "sequencer.t_adj=1e-3"};
         for (const auto& s : sets) args.insert(args.end(), {"--set", s});
         const auto r = run_sehdr(args);
         INFO(r.output);
@@ -96,7 +104,8 @@ TEST_CASE("RC switches with mismatch on a single row or column: refused up front
     }
 }
 
-TEST_CASE("ranges are printed for people: no key's range and no option check prints a huge number", "[reliability][input]")
+TEST_CASE("ranges are printed for people: no key's range and no option check prints a huge number",
+          "[reliability][input]")
 {
     // Every registered key's range as messages and `sehdr params` print it.
     config::Registry reg;

@@ -86,8 +86,8 @@ TEST_CASE("a read-only --out and an empty --out and an overlong name are refused
     const auto ro = dir / "ro";
     fs::create_directories(ro);
     write_file(ro / "keep.txt", "x");
-    fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
-                            fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+    fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                            fs::perms::others_read | fs::perms::others_exec);
     auto r = run_sehdr(small_run(dir, ro));
     fs::permissions(ro, fs::perms::owner_all);
     INFO(r.output);
@@ -124,7 +124,8 @@ TEST_CASE("stale staging folders of dead processes are swept and a live one is k
     CHECK(fs::exists(dir / live));
 }
 
-TEST_CASE("the VCD path may be any path outside --out or without .vcd and is staged and renamed and reproducible", "[reliability][outputs][vcd]")
+TEST_CASE("the VCD path may be any path outside --out or without .vcd and is staged and renamed and reproducible",
+          "[reliability][outputs][vcd]")
 {
     const auto dir = fresh_dir("vcdpath");
     const auto elsewhere = dir / "traces" / "deep" / "run1";  // no .vcd suffix, parents missing
@@ -152,11 +153,13 @@ TEST_CASE("the VCD path may be any path outside --out or without .vcd and is sta
     CHECK(read_file(dir / "out2" / "sub" / "w") == a);
 }
 
-TEST_CASE("a VCD path naming a directory or an unwritable place is refused before simulating", "[reliability][outputs][vcd]")
+TEST_CASE("a VCD path naming a directory or an unwritable place is refused before simulating",
+          "[reliability][outputs][vcd]")
 {
     const auto dir = fresh_dir("vcdbad");
     write_file(dir / "file", "x");
-    for (const std::string& v : std::vector<std::string>{".", "..", "sub/", (dir / "file" / "x.vcd").string(), dir.string()}) {
+    for (const std::string& v :
+         std::vector<std::string>{".", "..", "sub/", (dir / "file" / "x.vcd").string(), dir.string()}) {
         auto args = small_run(dir, dir / "out");
         args.insert(args.end(), {"--vcd", v});
         const auto r = run_sehdr(args);

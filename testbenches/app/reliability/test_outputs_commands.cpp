@@ -29,8 +29,8 @@ std::vector<std::string> small_characterize(const fs::path& cfg_dir, const fs::p
 
 std::vector<std::string> redistribution(const fs::path& out, int n = 8)
 {
-    return {"redistribution", "--width", std::to_string(n), "--height", std::to_string(n), "--r-on", "1e4",
-            "--c-a", "20e-15", "--out", out.string()};
+    return {"redistribution", "--width", std::to_string(n), "--height",  std::to_string(n), "--r-on", "1e4",
+            "--c-a",          "20e-15",  "--out",           out.string()};
 }
 
 // Makes every /usr/bin/python3 started with this environment run `code` first.
@@ -82,8 +82,7 @@ void interrupt_characterize(int sig, const std::string& name)
     const fs::path cfg = dir / "long.yaml";
     write_file(cfg, "array: {width: 64, height: 48}\ncharacterize: {points: 10000}\noutput: {plots: false}\n");
     interrupt({"characterize", "--quiet", "--preset", "prototype", "--config", cfg.string(), "--out", out.string()},
-              dir, out, sig, "",
-              std::chrono::milliseconds(1000));
+              dir, out, sig, "", std::chrono::milliseconds(1000));
 }
 
 void interrupt_redistribution(int sig, const std::string& name)
@@ -101,8 +100,7 @@ void interrupt_redistribution(int sig, const std::string& name)
 TEST_CASE("characterize and redistribution replace an existing --out as a whole", "[reliability][outputs]")
 {
     const auto dir = fresh_dir("cmd-swap");
-    for (const auto& [name, args, file] :
-         std::vector<std::tuple<std::string, std::vector<std::string>, std::string>>{
+    for (const auto& [name, args, file] : std::vector<std::tuple<std::string, std::vector<std::string>, std::string>>{
              {"ch", small_characterize(dir, dir / "ch"), "characterization.json"},
              {"rd", redistribution(dir / "rd"), "redistribution.json"}}) {
         const auto out = dir / name;
@@ -122,7 +120,8 @@ TEST_CASE("characterize and redistribution replace an existing --out as a whole"
     CHECK(fs::exists(dir / "rd" / "redistribution.csv"));
 }
 
-TEST_CASE("characterize failing in its plot step leaves an existing --out exactly as it was and exits 1", "[reliability][outputs]")
+TEST_CASE("characterize failing in its plot step leaves an existing --out exactly as it was and exits 1",
+          "[reliability][outputs]")
 {
     const auto dir = fresh_dir("ch-keep");
     const auto out = dir / "out";
@@ -151,10 +150,12 @@ TEST_CASE("characterize and redistribution with a trailing slash write the direc
     for (const char* d : {"", "ch", "rd"}) CHECK(staging_leftovers(dir / d).empty());
 }
 
-TEST_CASE("missing parents of --out: created for a success, removed again when characterize or redistribution fails", "[reliability][outputs]")
+TEST_CASE("missing parents of --out: created for a success, removed again when characterize or redistribution fails",
+          "[reliability][outputs]")
 {
     const auto dir = fresh_dir("cmd-parents");
-    auto r = run_sehdr(small_characterize(dir, dir / "a" / "b" / "out", true), python_env(dir, "import os\nos._exit(5)\n"));
+    auto r =
+        run_sehdr(small_characterize(dir, dir / "a" / "b" / "out", true), python_env(dir, "import os\nos._exit(5)\n"));
     INFO(r.output);
     CHECK(r.exit_code == 1);
     CHECK_FALSE(fs::exists(dir / "a"));
@@ -175,14 +176,15 @@ TEST_CASE("missing parents of --out: created for a success, removed again when c
     CHECK(fs::exists(dir / "g" / "h" / "out" / "redistribution.json"));
 }
 
-TEST_CASE("characterize and redistribution refuse a read-only, an empty and an overlong --out up front", "[reliability][outputs]")
+TEST_CASE("characterize and redistribution refuse a read-only, an empty and an overlong --out up front",
+          "[reliability][outputs]")
 {
     const auto dir = fresh_dir("cmd-refuse");
     const auto ro = dir / "ro";
     fs::create_directories(ro);
     write_file(ro / "keep.txt", "x");
-    fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
-                            fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+    fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                            fs::perms::others_read | fs::perms::others_exec);
     for (const auto& make : std::vector<std::function<std::vector<std::string>(const fs::path&)>>{
              [&](const fs::path& o) { return small_characterize(dir, o); },
              [&](const fs::path& o) { return redistribution(o); }}) {
@@ -206,7 +208,8 @@ TEST_CASE("characterize and redistribution refuse a read-only, an empty and an o
     fs::permissions(ro, fs::perms::owner_all);
 }
 
-TEST_CASE("characterize and redistribution sweep stale staging folders of dead processes and keep a live one", "[reliability][outputs]")
+TEST_CASE("characterize and redistribution sweep stale staging folders of dead processes and keep a live one",
+          "[reliability][outputs]")
 {
     const auto dir = fresh_dir("cmd-stale");
     const std::string live = ".out.partial-" + std::to_string(getpid());
@@ -225,9 +228,18 @@ TEST_CASE("characterize and redistribution sweep stale staging folders of dead p
     }
 }
 
-TEST_CASE("SIGINT during characterize's simulation cleans up and exits 130", "[reliability][signals]") { interrupt_characterize(SIGINT, "int"); }
-TEST_CASE("SIGTERM during characterize's simulation cleans up and exits 143", "[reliability][signals]") { interrupt_characterize(SIGTERM, "term"); }
-TEST_CASE("SIGHUP during characterize's simulation cleans up and exits 129", "[reliability][signals]") { interrupt_characterize(SIGHUP, "hup"); }
+TEST_CASE("SIGINT during characterize's simulation cleans up and exits 130", "[reliability][signals]")
+{
+    interrupt_characterize(SIGINT, "int");
+}
+TEST_CASE("SIGTERM during characterize's simulation cleans up and exits 143", "[reliability][signals]")
+{
+    interrupt_characterize(SIGTERM, "term");
+}
+TEST_CASE("SIGHUP during characterize's simulation cleans up and exits 129", "[reliability][signals]")
+{
+    interrupt_characterize(SIGHUP, "hup");
+}
 
 TEST_CASE("SIGINT during characterize's plot step commits nothing and exits 130", "[reliability][signals]")
 {
@@ -254,6 +266,15 @@ TEST_CASE("SIGINT during characterize's plot step commits nothing and exits 130"
     CHECK(snapshot(out).count("old.txt") == 1);
 }
 
-TEST_CASE("SIGINT during redistribution cleans up and exits 130", "[reliability][signals]") { interrupt_redistribution(SIGINT, "int"); }
-TEST_CASE("SIGTERM during redistribution cleans up and exits 143", "[reliability][signals]") { interrupt_redistribution(SIGTERM, "term"); }
-TEST_CASE("SIGHUP during redistribution cleans up and exits 129", "[reliability][signals]") { interrupt_redistribution(SIGHUP, "hup"); }
+TEST_CASE("SIGINT during redistribution cleans up and exits 130", "[reliability][signals]")
+{
+    interrupt_redistribution(SIGINT, "int");
+}
+TEST_CASE("SIGTERM during redistribution cleans up and exits 143", "[reliability][signals]")
+{
+    interrupt_redistribution(SIGTERM, "term");
+}
+TEST_CASE("SIGHUP during redistribution cleans up and exits 129", "[reliability][signals]")
+{
+    interrupt_redistribution(SIGHUP, "hup");
+}

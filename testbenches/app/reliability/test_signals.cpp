@@ -60,7 +60,19 @@ void interrupt_run(int sig, const std::string& name, bool plots)
 
 }  // namespace
 
-TEST_CASE("SIGINT during the simulation cleans up and exits 130", "[reliability][signals]") { interrupt_run(SIGINT, "int", false); }
-TEST_CASE("SIGTERM during the simulation cleans up and exits 143", "[reliability][signals]") { interrupt_run(SIGTERM, "term", false); }
-TEST_CASE("SIGHUP during the simulation cleans up and exits 129", "[reliability][signals]") { interrupt_run(SIGHUP, "hup", false); }
-TEST_CASE("SIGINT during the plot step commits nothing and exits 130", "[reliability][signals]") { interrupt_run(SIGINT, "plot", true); }
+TEST_CASE("SIGINT during the simulation cleans up and exits 130", "[reliability][signals]")
+{
+    interrupt_run(SIGINT, "int", false);
+}
+TEST_CASE("SIGTERM during the simulation cleans up and exits 143", "[reliability][signals]")
+{
+    interrupt_run(SIGTERM, "term", false);
+}
+TEST_CASE("SIGHUP during the simulation cleans up and exits 129", "[reliability][signals]")
+{
+    interrupt_run(SIGHUP, "hup", false);
+}
+TEST_CASE("SIGINT during the plot step commits nothing and exits 130", "[reliability][signals]")
+{
+    interrupt_run(SIGINT, "plot", true);
+}

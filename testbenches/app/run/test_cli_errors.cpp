@@ -27,7 +27,8 @@ void expect_failure(const std::string& name, const std::string& yaml, const std:
     for (const auto& m : must_mention) CHECK_THAT(r.output, Catch::Contains(m));
     CHECK_FALSE(dir_has_files(out));
     // Staging directories are gone too.
-    for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().find("partial") == std::string::npos);
+    for (const auto& e : fs::directory_iterator(dir))
+        CHECK(e.path().filename().string().find("partial") == std::string::npos);
 }
 
 const std::string small = "array: {width: 16, height: 12}\nrun: {frames: 1}\noutput: {plots: false}\n";
@@ -116,7 +117,8 @@ TEST_CASE("CLI error: scene size mismatch with fit exact names both sizes", "[cl
     cv::Mat_<float> img(10, 10, 1.0f);
     const auto f = dir / "small.exr";
     REQUIRE(cv::imwrite(f.string(), img));
-    expect_failure("fitexact", small + "scene: {file: " + f.string() + ", fit: exact}\n", "", {"small.exr", "16", "12"});
+    expect_failure("fitexact", small + "scene: {file: " + f.string() + ", fit: exact}\n", "",
+                   {"small.exr", "16", "12"});
 }
 
 TEST_CASE("CLI error: an unwritable output directory", "[cli]")
@@ -135,7 +137,8 @@ TEST_CASE("CLI error: an unwritable output directory", "[cli]")
 TEST_CASE("CLI error: an unreadable config file is named", "[cli]")
 {
     const auto dir = scratch_dir("cli-noconfig");
-    const auto r = run_cli("run --quiet --config " + (dir / "absent.yaml").string() + " --out " + (dir / "out").string());
+    const auto r =
+        run_cli("run --quiet --config " + (dir / "absent.yaml").string() + " --out " + (dir / "out").string());
     CHECK(r.exit_code != 0);
     CHECK_THAT(r.output, Catch::Contains("absent.yaml"));
     CHECK_FALSE(dir_has_files(dir / "out"));

@@ -17,12 +17,11 @@ std::string slurp(const fs::path& p)
     return std::string((std::istreambuf_iterator<char>(in)), {});
 }
 
-const std::string cfg_text =
-    "array: {width: 40, height: 30}\n"
-    "sequencer: {t_adj: 2.4e-3}\n"
-    "tuner: {policy: fixed}\n"
-    "run: {frames: 3}\n"
-    "output: {plots: false, dump_analog: true, vcd: run.vcd}\n";
+const std::string cfg_text = "array: {width: 40, height: 30}\n"
+                             "sequencer: {t_adj: 2.4e-3}\n"
+                             "tuner: {policy: fixed}\n"
+                             "run: {frames: 3}\n"
+                             "output: {plots: false, dump_analog: true, vcd: run.vcd}\n";
 
 }  // namespace
 
@@ -76,8 +75,9 @@ TEST_CASE("same config: bit-identical outputs with 1 and 2 threads", "[cli][dete
     const auto dir = scratch_dir("cli-determinism");
     write_text(dir / "c.yaml", cfg_text);
     for (int t : {1, 2}) {
-        const auto r = run_cli("run --quiet --config " + (dir / "c.yaml").string() + " --set run.threads=" +
-                               std::to_string(t) + " --out " + (dir / ("t" + std::to_string(t))).string());
+        const auto r =
+            run_cli("run --quiet --config " + (dir / "c.yaml").string() + " --set run.threads=" + std::to_string(t) +
+                    " --out " + (dir / ("t" + std::to_string(t))).string());
         INFO(r.output);
         REQUIRE(r.exit_code == 0);
     }
@@ -103,7 +103,8 @@ TEST_CASE("same config: bit-identical outputs with 1 and 2 threads", "[cli][dete
     CHECK(compared >= 12);
 }
 
-TEST_CASE("with noise and mismatch on: bit-identical outputs with 1 and 2 threads, different with another seed", "[cli][determinism]")
+TEST_CASE("with noise and mismatch on: bit-identical outputs with 1 and 2 threads, different with another seed",
+          "[cli][determinism]")
 {
     const auto dir = scratch_dir("cli-determinism-noise");
     const std::string common = " --quiet --frames 3 --set array.width=64 --set array.height=48"

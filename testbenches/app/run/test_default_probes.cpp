@@ -16,7 +16,10 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> on_intervals(const std::vec
     bool on = false;
     std::uint64_t since = t0;
     for (const auto& c : buf) {
-        if (c.t < t0) { on = c.value == "1"; continue; }
+        if (c.t < t0) {
+            on = c.value == "1";
+            continue;
+        }
         if (c.t >= t1) break;
         const bool v = c.value == "1";
         if (v && !on) since = c.t;
@@ -38,8 +41,9 @@ double value_at(const std::vector<VcdChange>& s, std::uint64_t t)
 }
 }  // namespace
 
-TEST_CASE("default probes: a dark pixel gains integration time, a mid pixel, a bright pixel whose gain falls pulse by pulse",
-          "[cli][probes]")
+TEST_CASE(
+    "default probes: a dark pixel gains integration time, a mid pixel, a bright pixel whose gain falls pulse by pulse",
+    "[cli][probes]")
 {
     const auto dir = scratch_dir("default-probes");
     const auto r = run_cli("run --quiet --frames 9 --set output.plots=false --set output.png_every=0 --out " +

@@ -14,19 +14,18 @@ using namespace sehdr::testing;
 namespace {
 
 // A scene and design point where the paper flowchart takes several steps.
-const std::string loop_cfg =
-    "array: {width: 80, height: 60}\n"
-    "pixel: {v_mid: 1.0}\n"
-    "tuner: {policy: paper, sat_compare: non_strict}\n"
-    "run: {frames: 24}\n"
-    "output: {plots: false, png_every: 0}\n";
+const std::string loop_cfg = "array: {width: 80, height: 60}\n"
+                             "pixel: {v_mid: 1.0}\n"
+                             "tuner: {policy: paper, sat_compare: non_strict}\n"
+                             "run: {frames: 24}\n"
+                             "output: {plots: false, png_every: 0}\n";
 
 std::vector<CsvRow> run_loop(const std::string& name, const std::string& extra)
 {
     const auto dir = scratch_dir(name);
     write_text(dir / "c.yaml", loop_cfg);
-    const auto r = run_cli("run --quiet --config " + (dir / "c.yaml").string() + " --out " +
-                           (dir / "out").string() + " " + extra);
+    const auto r =
+        run_cli("run --quiet --config " + (dir / "c.yaml").string() + " --out " + (dir / "out").string() + " " + extra);
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     return read_csv((dir / "out" / "frames.csv").string());
@@ -104,9 +103,12 @@ TEST_CASE("default scenario: the loop tunes, locks, restarts when the room dims,
     int first_stop = -1, restart = -1, second_stop = -1;
     for (int i = 0; i < 40; ++i) {
         const auto& e = rows[i].at("tuner_event");
-        if (e == "stop" && first_stop < 0) first_stop = i;
-        else if (e == "restart") restart = i;
-        else if (e == "stop" && restart >= 0) second_stop = i;
+        if (e == "stop" && first_stop < 0)
+            first_stop = i;
+        else if (e == "restart")
+            restart = i;
+        else if (e == "stop" && restart >= 0)
+            second_stop = i;
     }
     REQUIRE(first_stop > 3);  // several improving steps first
     REQUIRE(restart == 20);   // the room dims at frame 20
@@ -129,10 +131,10 @@ TEST_CASE("memorial Fig. 5 scenario: the real scene tunes out of saturation and 
 {
     SKIP_WITHOUT_SHARED();
     const auto dir = scratch_dir("loop-memorial-fig5");
-    const auto r = run_cli("run --quiet --config stimuli/scenarios/memorial_fig5.yaml --frames 8 --out " +
-                               (dir / "out").string() +
-                               " --set output.plots=false --set output.vcd= --set output.png_every=0",
-                           SEHDR_SOURCE_DIR);
+    const auto r =
+        run_cli("run --quiet --config stimuli/scenarios/memorial_fig5.yaml --frames 8 --out " + (dir / "out").string() +
+                    " --set output.plots=false --set output.vcd= --set output.png_every=0",
+                SEHDR_SOURCE_DIR);
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     const auto rows = read_csv((dir / "out" / "frames.csv").string());

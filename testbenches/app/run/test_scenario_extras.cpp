@@ -1,8 +1,8 @@
 // The default scenario's extras are keys of their own: shown by --check, and a
 // scene swap cannot inherit the window light of builtin:room unnoticed.
 #include "cli_support.hpp"
-#include "sc_test_support.hpp"
 #include "csv_reader.hpp"
+#include "sc_test_support.hpp"
 
 #include <catch2/catch.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -28,7 +28,8 @@ TEST_CASE("default scenario extras: --check shows them, a swapped scene is refus
     CHECK_THAT(r.output, Catch::Contains("scenario.window_light=false"));
     CHECK_THAT(r.output, Catch::Contains("scenario.dim_frame=0"));
 
-    r = run_cli("run --check --set scene.file=" + scene + " --set scenario.window_light=false --set scenario.dim_frame=0");
+    r = run_cli("run --check --set scene.file=" + scene +
+                " --set scenario.window_light=false --set scenario.dim_frame=0");
     INFO(r.output);
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.output, Catch::Contains("scenario extras: none"));

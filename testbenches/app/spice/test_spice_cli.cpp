@@ -33,12 +33,12 @@ bool have_ngspice()
     return false;
 }
 
-#define REQUIRE_NGSPICE()                                                                  \
-    do {                                                                                   \
-        if (!have_ngspice()) {                                                             \
-            WARN("ngspice is not installed (Debian package ngspice): SPICE case skipped"); \
-            return;                                                                        \
-        }                                                                                  \
+#define REQUIRE_NGSPICE()                                                                                              \
+    do {                                                                                                               \
+        if (!have_ngspice()) {                                                                                         \
+            WARN("ngspice is not installed (Debian package ngspice): SPICE case skipped");                             \
+            return;                                                                                                    \
+        }                                                                                                              \
     } while (0)
 
 fs::path fresh_dir(const std::string& name)
@@ -65,8 +65,9 @@ std::string num(double v)
 std::string fast(double t_max, double t_adj, double pulse)
 {
     return "--quiet --set tuner.policy=fixed --set scene.mean_photocurrent=5e-11 --set sequencer.t_row=1e-6"
-           " --set sequencer.t_max=" + num(t_max) + " --set sequencer.frame_period=" + num(t_max + 1e-3) +
-           " --set sequencer.t_adj=" + num(t_adj) + " --set switches.pulse_width=" + num(pulse);
+           " --set sequencer.t_max=" +
+           num(t_max) + " --set sequencer.frame_period=" + num(t_max + 1e-3) + " --set sequencer.t_adj=" + num(t_adj) +
+           " --set switches.pulse_width=" + num(pulse);
 }
 
 nlohmann::json read_json(const fs::path& p)
@@ -147,8 +148,7 @@ void check_agreement(const fs::path& out, int w, int h, double dv_max, double dt
     CHECK(read_final(out / "model_final.csv").size() == std::size_t(w * h));
     std::ifstream f(out / "window_i_px.csv");
     int lines = 0;
-    for (std::string line; std::getline(f, line); ++lines)
-        CHECK(std::count(line.begin(), line.end(), ',') == w - 1);
+    for (std::string line; std::getline(f, line); ++lines) CHECK(std::count(line.begin(), line.end(), ',') == w - 1);
     CHECK(lines == h);
     CHECK(fs::exists(out / "array.cir"));
     CHECK(fs::exists(out / "sehdr_cells.lib"));
@@ -329,7 +329,8 @@ TEST_CASE("spice: the .include hook runs the same comparison on a replaced cell"
     const std::string from = "Cpx vpx 0 {cpx}";
     REQUIRE(lib.find(from) != std::string::npos);
     lib.replace(lib.find(from), from.size(), "Cpx vpx 0 {2 * cpx}");
-    const fs::path cells = fs::temp_directory_path() / ("sehdr_spice_double_cpx_" + std::to_string(::getpid()) + ".lib");
+    const fs::path cells =
+        fs::temp_directory_path() / ("sehdr_spice_double_cpx_" + std::to_string(::getpid()) + ".lib");
     sehdr::testing::write_text(cells, lib);
     r = run_cli("spice --window 176,24,4,4 --cells " + cells.string() + " --out " + mod.string() + " " + opts);
     INFO(r.output);

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
-#include <vector>
 #include <string>
+#include <vector>
 
 using namespace sehdr::app;
 
@@ -82,7 +82,8 @@ TEST_CASE("Breakpoints: a grid of zero-volt PWL corners inside every GL_EN pulse
 {
     ControlEdges gl;
     // ps: pulses at 1.0-1.2 us and 5.0-5.2 us, and one that the analysis end (6.1 us) cuts.
-    gl.edges = {{1000000, true}, {1200000, false}, {5000000, true}, {5200000, false}, {6000000, true}, {7000000, false}};
+    gl.edges = {{1000000, true},  {1200000, false}, {5000000, true},
+                {5200000, false}, {6000000, true},  {7000000, false}};
     const auto v = pwl_numbers(breakpoint_source(gl, 4, 1e-9, 6.1e-6));
     REQUIRE(v.size() % 2 == 0);
     std::vector<double> t;
@@ -155,7 +156,7 @@ TEST_CASE("Cell library: rails, reset, comparator with hysteresis and lag, on-ti
     const std::string lib = cell_library(n);
     CHECK(lib.find(".subckt sehdr_pixel va vpx en ton rst ") != std::string::npos);
     CHECK(lib.find(".subckt sehdr_switch a b gl ") != std::string::npos);
-    CHECK(lib.find("/ 0.0001))") != std::string::npos);            // rail clamp width
+    CHECK(lib.find("/ 0.0001))") != std::string::npos);  // rail clamp width
     // Hysteresis as a set/reset latch: set above vth + hys/2, reset below vth - hys/2, held between
     // (no threshold fed back from the state, so every time step has a single solution).
     CHECK(lib.find("min(1, max(0, (V(va) - {vth} - 0.5 * {hys}) / 5.0000000000000002e-05)) * (1 - V(st))") !=

@@ -61,10 +61,11 @@ TEST_CASE("local engine: one row per point in spec order failed point isolated e
     // T_adj = 0 is global adaptation: more saturated pixels than with pulses at 4 ms.
     CHECK(std::stoi(rows[0].at("sat_pixels_last")) > std::stoi(rows[1].at("sat_pixels_last")));
     // The point is the same run as `sehdr run` with its overrides: bit-identical frames.csv.
-    const auto direct = run_cli("run --quiet --out direct --set run.frames=4 --set array.width=80 --set array.height=60 "
-                                "--set tuner.policy=fixed --set pixel.v_mid=1.2 --set sequencer.t_adj=0.004 "
-                                "--set output.plots=false --set output.vcd= --set output.png_every=0",
-                                d.string());
+    const auto direct =
+        run_cli("run --quiet --out direct --set run.frames=4 --set array.width=80 --set array.height=60 "
+                "--set tuner.policy=fixed --set pixel.v_mid=1.2 --set sequencer.t_adj=0.004 "
+                "--set output.plots=false --set output.vcd= --set output.png_every=0",
+                d.string());
     REQUIRE(direct.exit_code == 0);
     CHECK(read_text(d / "out/points/0003/out/frames.csv") == read_text(d / "direct/frames.csv"));
     // lean outputs: no PNG, no VCD, no plots in a point
@@ -149,15 +150,17 @@ TEST_CASE("Ctrl-C: SIGINT stops the workers keeps finished points and a rerun re
     const auto d = scratch("sigint");
     write_text(d / "spec.yaml", "set: {run.frames: 3, array.width: 80, array.height: 60, tuner.policy: fixed}\n"
                                 "grid: {sequencer.t_adj: {from: 0, to: 0.007, step: 0.001}}\n");
-    std::vector<std::string> args = {SEHDR_BINARY, "sweep", "--spec", (d / "spec.yaml").string(), "--out",
-                                     (d / "out").string(), "--jobs", "1", "--no-plots"};
+    std::vector<std::string> args = {
+        SEHDR_BINARY, "sweep", "--spec",    (d / "spec.yaml").string(), "--out", (d / "out").string(),
+        "--jobs",     "1",     "--no-plots"};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = -1;
     REQUIRE(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) == 0);
     const auto t0 = std::chrono::steady_clock::now();
-    while (!fs::exists(d / "out/points/0001/status.json") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    while (!fs::exists(d / "out/points/0001/status.json") &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     REQUIRE(fs::exists(d / "out/points/0001/status.json"));
     kill(pid, SIGINT);
@@ -215,7 +218,8 @@ TEST_CASE("Slurm engine on a throwaway single-node cluster (sbatch --array concu
         REQUIRE(run_cli("sweep --spec spec.yaml --out local --no-plots", d.string()).exit_code == 3);
         // submit and return, then wait for the array and gather
         const std::string env = "SLURM_CONF='" + cluster.conf().string() + "' ";
-        const auto sub = run_cli_env(env, "sweep --spec spec.yaml --out sl --engine slurm --jobs 2 --no-plots", d.string());
+        const auto sub =
+            run_cli_env(env, "sweep --spec spec.yaml --out sl --engine slurm --jobs 2 --no-plots", d.string());
         INFO(sub.output);
         REQUIRE(sub.exit_code == 0);
         CHECK_THAT(sub.output, Catch::Contains("--gather"));

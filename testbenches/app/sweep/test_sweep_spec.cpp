@@ -52,7 +52,7 @@ grid:
     CHECK(value(s.points[0], "pixel.v_mid") == "0.9");
     CHECK(value(s.points[0], "sequencer.t_adj") == "0");
     CHECK(value(s.points[1], "sequencer.t_adj") == "0.0008");
-    CHECK(value(s.points[3], "sequencer.t_adj") == "0.0024");  // not 0.0024000000000000002
+    CHECK(value(s.points[3], "sequencer.t_adj") == "0.0024");   // not 0.0024000000000000002
     CHECK(value(s.points[12], "sequencer.t_adj") == "0.0096");  // the end point is included
     CHECK(value(s.points[13], "pixel.v_mid") == "1.0");
     CHECK(value(s.points[13], "sequencer.t_adj") == "0");
@@ -129,8 +129,10 @@ TEST_CASE("random: uniform samples integer keys as integers")
 
 TEST_CASE("spec errors name the key and stop the sweep: unknown key wrong type swept twice malformed YAML")
 {
-    CHECK_THAT(error_of("grid: {pixel.v_midd: [0.9]}"), Catch::Contains("pixel.v_midd") && Catch::Contains("pixel.v_mid"));
-    CHECK_THAT(error_of("grid: {pixel.v_mid: [0.9, abc]}"), Catch::Contains("grid.pixel.v_mid[1]") && Catch::Contains("abc"));
+    CHECK_THAT(error_of("grid: {pixel.v_midd: [0.9]}"),
+               Catch::Contains("pixel.v_midd") && Catch::Contains("pixel.v_mid"));
+    CHECK_THAT(error_of("grid: {pixel.v_mid: [0.9, abc]}"),
+               Catch::Contains("grid.pixel.v_mid[1]") && Catch::Contains("abc"));
     CHECK_THAT(error_of("grid: {adc.bits: [8, 8.5]}"), Catch::Contains("integer"));
     CHECK_THAT(error_of("grid: {tuner.policy: [fixed, papr]}"), Catch::Contains("papr"));
     CHECK_THAT(error_of("set: {run.frames: ten}"), Catch::Contains("set.run.frames"));
@@ -153,7 +155,8 @@ TEST_CASE("spec identity follows what decides the results and paths are relative
     const auto a = parse_sweep_spec("base: cfg/base.yaml\ngrid: {pixel.v_mid: [0.9, 1.0]}", dir / "spec.yaml");
     CHECK(a.base == dir / "cfg" / "base.yaml");
     CHECK(a.base_text == "run: {frames: 3}\n");
-    const auto b = parse_sweep_spec("base: cfg/base.yaml\ngrid: {pixel.v_mid: [0.9, 1.0]}\ntimeout: 60", dir / "spec.yaml");
+    const auto b =
+        parse_sweep_spec("base: cfg/base.yaml\ngrid: {pixel.v_mid: [0.9, 1.0]}\ntimeout: 60", dir / "spec.yaml");
     CHECK(a.identity == b.identity);  // the time-out does not change results
     std::ofstream(dir / "cfg" / "base.yaml") << "run: {frames: 4}\n";
     const auto c = parse_sweep_spec("base: cfg/base.yaml\ngrid: {pixel.v_mid: [0.9, 1.0]}", dir / "spec.yaml");
@@ -185,7 +188,7 @@ TEST_CASE("metric names keep the unit suffix last - frames_to_lock is the first 
     CHECK(m[3] == MetricRow::value_type("mean_code_last", "31.5"));
     CHECK(m[4] == MetricRow::value_type("frames_to_lock", "2"));
     std::map<std::string, std::string> mm(m.begin(), m.end());
-    CHECK(mm["energy_last_j"] == "4e-6");   // a metric added later appears without code changes
+    CHECK(mm["energy_last_j"] == "4e-6");  // a metric added later appears without code changes
     CHECK(mm["gl_en_pulses"] == "12");
     CHECK(mm["metrics_tmqi"] == "0.8");
     CHECK(mm.count("timing_wall_s") == 0);  // wall-clock is not a result

@@ -55,9 +55,8 @@ void write_entry(const fs::path& p, const Entry& e)
 TEST_CASE("fork server: a sweep forked from a pre-started sehdr equals one of fresh processes (sweep.csv, frames.csv)")
 {
     const auto d = scratch("forkserver");
-    write_text(d / "spec.yaml",
-               "set: {run.frames: 3, array.width: 64, array.height: 48}\n"
-               "grid: {pixel.v_mid: [0.9, 1.1, 5.0], noise.enabled: [false, true]}\n");
+    write_text(d / "spec.yaml", "set: {run.frames: 3, array.width: 64, array.height: 48}\n"
+                                "grid: {pixel.v_mid: [0.9, 1.1, 5.0], noise.enabled: [false, true]}\n");
     const auto forked = run_cli("sweep --quiet --no-plots --jobs 2 --spec spec.yaml --out forked", d.string());
     const auto fresh =
         run_cli("sweep --quiet --no-plots --jobs 2 --fresh-processes --spec spec.yaml --out fresh", d.string());
@@ -76,7 +75,8 @@ TEST_CASE("fork server: a sweep forked from a pre-started sehdr equals one of fr
     }
 }
 
-TEST_CASE("start-up cache: cold and warm runs equal a run without, the entries are really read, a foreign entry is ignored")
+TEST_CASE(
+    "start-up cache: cold and warm runs equal a run without, the entries are really read, a foreign entry is ignored")
 {
     const auto d = scratch("startcache");
     fs::create_directories(d / "cache");
