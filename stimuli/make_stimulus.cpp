@@ -27,10 +27,9 @@ void validate_scalars(const SceneConfig& c, int width, int height)
 {
     if (width < 1 || height < 1) fail(fmt::format("array size {}x{}: width and height must be >= 1", width, height));
     if (c.file.empty()) fail("scene.file is empty: give a path or builtin:NAME");
-    if (c.units != "photocurrent" && c.units != "relative" && c.units != "illuminance" && c.units != "luminance")
-        fail(fmt::format("scene.units = {}: not one of photocurrent, relative, illuminance, luminance", c.units));
-    if (c.fit != "exact" && c.fit != "resize" && c.fit != "crop" && c.fit != "contain" && c.fit != "cover")
-        fail(fmt::format("scene.fit = {}: not one of exact, resize, crop, contain, cover", c.fit));
+    if (!in_table(c.units))
+        fail(fmt::format("scene.units = #{}: not one of {}", int(c.units), name_list_text<SceneUnits>()));
+    if (!in_table(c.fit)) fail(fmt::format("scene.fit = #{}: not one of {}", int(c.fit), name_list_text<SceneFit>()));
     if (!(c.mean_photocurrent_a > 0.0 && std::isfinite(c.mean_photocurrent_a)))
         fail(fmt::format("scene.mean_photocurrent = {}: must be > 0 (A)", c.mean_photocurrent_a));
     if (!(c.scale > 0.0 && std::isfinite(c.scale))) fail(fmt::format("scene.scale = {}: must be > 0", c.scale));
@@ -38,8 +37,9 @@ void validate_scalars(const SceneConfig& c, int width, int height)
     if (c.crop_y < 0) fail(fmt::format("scene.crop_y = {}: must be >= 0", c.crop_y));
     if (!(c.sequence.frame_period_s >= 0.0 && std::isfinite(c.sequence.frame_period_s)))
         fail(fmt::format("sequence.frame_period = {}: must be >= 0 (s; 0 = t_max)", c.sequence.frame_period_s));
-    if (c.sequence.after_end != "loop" && c.sequence.after_end != "hold")
-        fail(fmt::format("sequence.after_end = {}: not one of loop, hold", c.sequence.after_end));
+    if (!in_table(c.sequence.after_end))
+        fail(fmt::format("sequence.after_end = #{}: not one of {}", int(c.sequence.after_end),
+                         name_list_text<AfterEnd>()));
     validate_radiometry(c.radiometry);
     validate_flicker(c.sequence.flicker);
 }
@@ -50,10 +50,10 @@ cv::Mat_<double> place(const cv::Mat_<double>& scene, const SceneConfig& c, int 
                        const std::string& what)
 {
     if (c.sequence.pan.enabled) {
-        if (c.fit != "crop")
+        if (c.fit != SceneFit::crop)
             fail(fmt::format("sequence.pan ({}) needs scene.fit = crop (is {}): the window moves over the scene at its "
                              "native size",
-                             c.sequence.pan.origin, c.fit));
+                             c.sequence.pan.origin, name(c.fit)));
         const Pan& p = c.sequence.pan;
         for (auto [x, y, end] : {std::tuple{p.x0, p.y0, "from"}, std::tuple{p.x1, p.y1, "to"}})
             if (x + width > scene.cols || y + height > scene.rows)
@@ -61,20 +61,20 @@ cv::Mat_<double> place(const cv::Mat_<double>& scene, const SceneConfig& c, int 
                                  width, height, x, y, what, scene.cols, scene.rows));
         return scene;
     }
-    if (c.fit == "exact") {
+    if (c.fit == SceneFit::exact) {
         if (scene.cols != width || scene.rows != height)
             fail(fmt::format("scene.fit = exact: {} is {}x{} but the array is {}x{}", what, scene.cols, scene.rows,
                              width, height));
         return scene;
     }
-    if (c.fit == "crop") {
+    if (c.fit == SceneFit::crop) {
         if (c.crop_x + width > scene.cols || c.crop_y + height > scene.rows)
             fail(fmt::format("scene.fit = crop: window {}x{} at scene.crop_x = {}, scene.crop_y = {} leaves {} ({}x{})",
                              width, height, c.crop_x, c.crop_y, what, scene.cols, scene.rows));
         return scene(cv::Rect(c.crop_x, c.crop_y, width, height)).clone();
     }
-    if (c.fit == "contain") return fit_contain(scene, width, height);
-    if (c.fit == "cover") return fit_cover(scene, width, height);
+    if (c.fit == SceneFit::contain) return fit_contain(scene, width, height);
+    if (c.fit == SceneFit::cover) return fit_cover(scene, width, height);
     return resize_area(scene, width, height);
 }
 
@@ -120,10 +120,10 @@ std::unique_ptr<StimulusSource> make_stimulus(const SceneConfig& c, int width, i
             names.push_back(path);
         }
     } else if (is_builtin(c.file, &builtin)) {
-        if (c.units == "photocurrent" || c.units == "illuminance")
+        if (c.units == SceneUnits::photocurrent || c.units == SceneUnits::illuminance)
             fail(fmt::format("scene.units = {} with scene.file = {}: builtin scenes are luminance maps (cd/m²); use "
                              "relative or luminance",
-                             c.units, c.file));
+                             name(c.units), c.file));
         if (c.crop_x != 0 || c.crop_y != 0)
             fail(fmt::format("scene.crop_x/crop_y = {}/{} with scene.file = {}: builtin scenes are generated at the "
                              "array size; crop offsets do not apply",
@@ -131,8 +131,8 @@ std::unique_ptr<StimulusSource> make_stimulus(const SceneConfig& c, int width, i
         int w = width, h = height;
         if (seq.pan.enabled) {
             // Generate a scene that just holds the whole pan path.
-            if (c.fit != "crop")
-                fail(fmt::format("sequence.pan ({}) needs scene.fit = crop (is {})", seq.pan.origin, c.fit));
+            if (c.fit != SceneFit::crop)
+                fail(fmt::format("sequence.pan ({}) needs scene.fit = crop (is {})", seq.pan.origin, name(c.fit)));
             w += static_cast<int>(std::ceil(std::max(seq.pan.x0, seq.pan.x1)));
             h += static_cast<int>(std::ceil(std::max(seq.pan.y0, seq.pan.y1)));
             if (double(w) * double(h) > double(max_scene_pixels))
@@ -152,7 +152,7 @@ std::unique_ptr<StimulusSource> make_stimulus(const SceneConfig& c, int width, i
     // Units: one factor for the whole sequence, so illumination changes between
     // files survive `relative` (scaled on frame 0's view).
     double k;
-    if (c.units == "relative") {
+    if (c.units == SceneUnits::relative) {
         const cv::Mat_<double> view0 =
             seq.pan.enabled ? window_area(planes[0], pan_offset(seq.pan, 0).x, pan_offset(seq.pan, 0).y, width, height)
                             : planes[0];
@@ -170,15 +170,15 @@ std::unique_ptr<StimulusSource> make_stimulus(const SceneConfig& c, int width, i
         double mx = 0.0;
         cv::minMaxLoc(planes[i], nullptr, &mx);
         if (!std::isfinite(mx))
-            fail(fmt::format("scene.units = {}: '{}' overflows to a non-finite photocurrent", c.units, names[i]));
+            fail(fmt::format("scene.units = {}: '{}' overflows to a non-finite photocurrent", name(c.units), names[i]));
     }
 
     const cv::Mat_<double> view0 =
         seq.pan.enabled ? window_area(planes[0], pan_offset(seq.pan, 0).x, pan_offset(seq.pan, 0).y, width, height)
                         : planes[0];
     std::string desc = seq.files.paths.empty() ? c.file : fmt::format("{} files from '{}'", names.size(), names[0]);
-    desc += fmt::format(" {}x{} units={} fit={} seed={} frame0: mean {:.4g} A, span {:.1f} dB", width, height, c.units,
-                        c.fit, c.seed, plane_mean(view0), span_db(view0));
+    desc += fmt::format(" {}x{} units={} fit={} seed={} frame0: mean {:.4g} A, span {:.1f} dB", width, height,
+                        name(c.units), name(c.fit), c.seed, plane_mean(view0), span_db(view0));
     desc += describe_sequence(seq);
     return make_sequence_source(std::move(planes), seq, width, height, std::move(desc));
 }

@@ -15,12 +15,15 @@ double amperes_per_lux(const Radiometry& r)
 
 double lux_per_luminance(const Radiometry& r) { return M_PI * r.transmission / (4.0 * r.f_number * r.f_number); }
 
-double amperes_per_unit(const std::string& units, const Radiometry& r, double scale)
+double amperes_per_unit(SceneUnits units, const Radiometry& r, double scale)
 {
-    if (units == "photocurrent") return scale;
-    if (units == "illuminance") return scale * amperes_per_lux(r);
-    if (units == "luminance") return scale * lux_per_luminance(r) * amperes_per_lux(r);
-    throw config::ConfigError(fmt::format("scene.units = {}: no fixed conversion factor", units));
+    switch (units) {
+    case SceneUnits::photocurrent: return scale;
+    case SceneUnits::illuminance: return scale * amperes_per_lux(r);
+    case SceneUnits::luminance: return scale * lux_per_luminance(r) * amperes_per_lux(r);
+    case SceneUnits::relative: break;
+    }
+    throw config::ConfigError(fmt::format("scene.units = {}: no fixed conversion factor", name(units)));
 }
 
 namespace {

@@ -23,7 +23,7 @@ double amperes_per_lux(const Radiometry& r);
 double lux_per_luminance(const Radiometry& r);
 // Factor from a file value to amperes for absolute units (photocurrent,
 // illuminance, luminance); throws for `relative`, which depends on the scene.
-double amperes_per_unit(const std::string& units, const Radiometry& r, double scale);
+double amperes_per_unit(SceneUnits units, const Radiometry& r, double scale);
 
 // Range checks of the radiometric keys (ConfigError naming the key).
 void validate_radiometry(const Radiometry& r);

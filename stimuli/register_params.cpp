@@ -16,11 +16,11 @@ void register_scene_params(config::Registry& reg, SceneConfig& c)
 
     reg.add_text("scene.file", &c.file, d.file)
         .describe("Scene: a file (.hdr, .exr, 16-bit linear PNG/TIFF, float TIFF) or builtin:NAME (" + names + ")");
-    reg.add_choice("scene.units", &c.units, d.units, {"photocurrent", "relative", "illuminance", "luminance"})
+    reg.add_enum("scene.units", &c.units, d.units, stimuli::names(SceneUnits{}))
         .describe("Meaning of the scene values: photocurrent (A per pixel, large photodiode), relative (scaled so "
                   "frame 0's mean is scene.mean_photocurrent), illuminance (lx at the sensor), luminance (cd/m² "
                   "through the lens)");
-    reg.add_choice("scene.fit", &c.fit, d.fit, {"exact", "resize", "crop", "contain", "cover"})
+    reg.add_enum("scene.fit", &c.fit, d.fit, stimuli::names(SceneFit{}))
         .describe("Fitting a scene file to the array: exact (sizes must match), resize (area-averaging, "
                   "flux-conserving; stretches if aspect differs), crop (window at scene.crop_x, scene.crop_y), "
                   "contain (aspect kept, whole scene, unlit bars), cover (aspect kept, array filled, centre kept)");
@@ -144,7 +144,7 @@ void register_scene_params(config::Registry& reg, SceneConfig& c)
         .unit("s")
         .range(0, 1e9)
         .describe("Spacing of frame starts for the flicker phase (0 = the frame's t_max)");
-    reg.add_choice("sequence.after_end", &s.after_end, d.sequence.after_end, {"loop", "hold"})
+    reg.add_enum("sequence.after_end", &s.after_end, d.sequence.after_end, stimuli::names(AfterEnd{}))
         .describe("Frames past the end of sequence.files: loop from the first file, or hold the last");
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "stimuli/scene_variants.hpp"
 #include "stimuli/sequence_spec.hpp"
 
 namespace sehdr::stimuli {
@@ -32,10 +33,10 @@ struct Radiometry {
 };
 
 struct SceneConfig {
-    std::string file = "builtin:room";  // path or builtin:NAME
-    std::string units = "relative";     // photocurrent | relative | illuminance | luminance
-    std::string fit = "resize";         // exact | resize | crop
-    int crop_x = 0, crop_y = 0;         // crop window top-left (scene pixels)
+    std::string file = "builtin:room";        // path or builtin:NAME
+    SceneUnits units = SceneUnits::relative;  // scene.units
+    SceneFit fit = SceneFit::resize;          // scene.fit
+    int crop_x = 0, crop_y = 0;               // crop window top-left (scene pixels)
     double mean_photocurrent_a = 1.5e-12;
     double scale = 1.0;  // file value × scale = quantity in scene.units
     std::uint64_t seed = 1;

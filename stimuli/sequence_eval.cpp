@@ -44,8 +44,8 @@ double illumination_gain(const Illumination& il, int frame)
     const IlluminationKey& b = *it;
     const IlluminationKey& a = *(it - 1);
     const double t = double(frame - a.frame) / double(b.frame - a.frame);
-    if (il.interpolation == "step") return a.gain;
-    if (il.interpolation == "log") return a.gain * std::pow(b.gain / a.gain, t);
+    if (il.interpolation == Interpolation::step) return a.gain;
+    if (il.interpolation == Interpolation::log) return a.gain * std::pow(b.gain / a.gain, t);
     return a.gain + (b.gain - a.gain) * t;
 }
 
@@ -89,9 +89,11 @@ std::string describe_sequence(const SequenceSpec& seq)
 {
     std::string d;
     const auto add = [&](const std::string& s) { d += (d.empty() ? "; sequence: " : ", ") + s; };
-    if (!seq.files.paths.empty()) add(fmt::format("{} files ({} after end)", seq.files.paths.size(), seq.after_end));
+    if (!seq.files.paths.empty())
+        add(fmt::format("{} files ({} after end)", seq.files.paths.size(), name(seq.after_end)));
     if (!seq.illumination.keys.empty())
-        add(fmt::format("{} illumination keys ({})", seq.illumination.keys.size(), seq.illumination.interpolation));
+        add(fmt::format("{} illumination keys ({})", seq.illumination.keys.size(),
+                        name(seq.illumination.interpolation)));
     if (!seq.lights.empty()) add(fmt::format("{} region lights", seq.lights.size()));
     if (!seq.spots.empty()) add(fmt::format("{} spots", seq.spots.size()));
     if (seq.pan.enabled)
@@ -118,7 +120,7 @@ public:
     {
         if (index < 0) throw std::invalid_argument(fmt::format("stimulus frame index {} is negative", index));
         const int n = static_cast<int>(planes_.size());
-        const int b = index < n ? index : (seq_.after_end == "hold" ? n - 1 : index % n);
+        const int b = index < n ? index : (seq_.after_end == AfterEnd::hold ? n - 1 : index % n);
         FrameStimulus fs;
         const double g = illumination_gain(seq_.illumination, index);
         bool changed = g != 1.0 || !seq_.spots.empty();

@@ -156,10 +156,10 @@ Illumination parse_illumination(const YAML::Node& node, const std::string& origi
         only_keys(node, where, origin, {"interpolation", "keys"});
         require(node, where, origin, "keys");
         if (node["interpolation"]) {
-            il.interpolation = node["interpolation"].as<std::string>();
-            if (il.interpolation != "linear" && il.interpolation != "log" && il.interpolation != "step")
+            const auto text = node["interpolation"].as<std::string>();
+            if (!from_name(text, il.interpolation))
                 fail(where + ".interpolation", origin,
-                     fmt::format("'{}' is not one of linear, log, step", il.interpolation));
+                     fmt::format("'{}' is not one of {}", text, name_list_text<Interpolation>()));
         }
         keys.reset(node["keys"]);
     }
@@ -173,7 +173,8 @@ Illumination parse_illumination(const YAML::Node& node, const std::string& origi
         IlluminationKey k{integer(keys[i][0], wi + "[0]", origin), real(keys[i][1], wi + "[1]", origin)};
         if (k.frame < 0) fail(wi, origin, fmt::format("frame {} is negative", k.frame));
         if (k.gain < 0.0) fail(wi, origin, fmt::format("gain {} is negative", k.gain));
-        if (il.interpolation == "log" && !(k.gain > 0.0)) fail(wi, origin, "log interpolation needs gains > 0");
+        if (il.interpolation == Interpolation::log && !(k.gain > 0.0))
+            fail(wi, origin, "log interpolation needs gains > 0");
         if (!il.keys.empty() && k.frame <= il.keys.back().frame)
             fail(wi, origin,
                  fmt::format("frame {} does not follow frame {}: key frames must be strictly increasing", k.frame,
@@ -288,8 +289,8 @@ std::string show_files(const FileList& f)
 std::string show_illumination(const Illumination& il)
 {
     YAML::Emitter e;
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "interpolation" << YAML::Value << il.interpolation << YAML::Key
-      << "keys" << YAML::Value << YAML::BeginSeq;
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "interpolation" << YAML::Value << name(il.interpolation)
+      << YAML::Key << "keys" << YAML::Value << YAML::BeginSeq;
     for (const auto& k : il.keys) e << YAML::BeginSeq << k.frame << k.gain << YAML::EndSeq;
     e << YAML::EndSeq << YAML::EndMap;
     return e.c_str();

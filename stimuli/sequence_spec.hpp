@@ -5,6 +5,8 @@
 // make_stimulus loads files or checks geometry, still name the config entry.
 #pragma once
 
+#include "stimuli/scene_variants.hpp"
+
 #include <string>
 #include <vector>
 
@@ -26,8 +28,8 @@ struct IlluminationKey {
     double gain;
 };
 struct Illumination {
-    std::string interpolation = "linear";  // linear | log | step
-    std::vector<IlluminationKey> keys;     // strictly increasing frames; empty = gain 1
+    Interpolation interpolation = Interpolation::linear;
+    std::vector<IlluminationKey> keys;  // strictly increasing frames; empty = gain 1
     std::string origin;
 };
 
@@ -76,8 +78,8 @@ struct SequenceSpec {
     std::vector<Spot> spots;
     Pan pan;
     Flicker flicker;
-    double frame_period_s = 0.0;     // frame start spacing for flicker phase; 0 = t_max of the frame
-    std::string after_end = "loop";  // loop | hold: frames past the end of sequence.files
+    double frame_period_s = 0.0;          // frame start spacing for flicker phase; 0 = t_max of the frame
+    AfterEnd after_end = AfterEnd::loop;  // frames past the end of sequence.files
 };
 
 // Node parsers (throw config::ConfigError naming the key, item and origin).

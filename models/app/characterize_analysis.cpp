@@ -1,7 +1,9 @@
 #include "app/characterize_analysis.hpp"
 
 #include "config/param_registry.hpp"
+#include "config/sim_config.hpp"
 #include "kernels/adc.hpp"
+#include "kernels/derived_params.hpp"
 #include "noise/emva_analysis.hpp"
 #include "noise/emva_quantization.hpp"
 #include "noise/noise_config.hpp"
@@ -81,7 +83,7 @@ CharacterizationPlan plan_characterization(const FullConfig& cfg_in)
     CharacterizationPlan plan;
     plan.cfg = cfg_in;
     FullConfig& cfg = plan.cfg;
-    cfg.tuner.policy = "fixed";
+    cfg.tuner.policy = tuner::PolicyKind::fixed;
     cfg.core.sequencer.t_adj_s = 0.0;
     // Out of reset in linear test mode: frame 0 latches it, and the host's
     // start-up read-modify-write of CTRL over the link keeps it.
@@ -92,10 +94,9 @@ CharacterizationPlan plan_characterization(const FullConfig& cfg_in)
     const auto& core = cfg.core;
     const auto& kc = cfg.noise.characterize;
     const double e = kElementaryCharge_C;
+    const kernels::DerivedParams derived = config::derive(core);  // the ADC mapping the chip uses
     kernels::AdcParams& adc = plan.adc;
-    adc.bits = core.adc.bits;
-    adc.v_dark_v = core.adc.v_dark_v;
-    adc.v_sat_v = core.adc.v_sat_v;
+    adc = derived.adc;
     const double lsb = adc.lsb_v();
     const int top = adc.top_code();
     const double t_exp = core.sequencer.t_max_s + core.buffers.delay_s;
@@ -186,7 +187,8 @@ Characterization analyse_characterization(const CharacterizationPlan& plan, cons
 
     // ---- HDR dynamic ranges (one model, three definitions) ----
     const auto& px = core.pixel;
-    const double vth = px.v_mid_v + core.buffers.offset_v;
+    const kernels::DerivedParams derived = config::derive(core);
+    const double vth = derived.vth_uniform_v;   // Vmid + offset, as the buffers use it
     const double d0 = px.v_reset_v - vth;       // Va headroom after RST
     const double r = c_px / (px.m * px.c_a_f);  // a/b: Va slew per Vpx slew
     const double swing = drop_top_v;            // Vpx drop to the top code

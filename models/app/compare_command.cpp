@@ -392,10 +392,9 @@ int run_compare(const CompareArgs& args)
         }
 
         // ---- the closed loop: the paper's flowchart and every other policy
-        const config::Param* pol = reg.find("tuner.policy");
-        for (const auto& p : pol->choices()) {
-            if (p == "fixed") continue;
-            const std::string name = p == "paper" ? "paper" : "policy_" + p;
+        for (const auto& [kind, p] : tuner::names(tuner::PolicyKind{})) {
+            if (kind == tuner::PolicyKind::fixed) continue;
+            const std::string name = kind == tuner::PolicyKind::paper ? "paper" : "policy_" + p;
             if (!wanted(name)) continue;
             log(fmt::format("closed loop, policy {} ({} frames)", p, args.loop_frames));
             const auto c = run_child(name, args.loop_frames, {"tuner.policy=" + p, "sequencer.t_adj=0"});

@@ -130,7 +130,7 @@ void validate_all(const FullConfig& c)
         // T_adj >= T_max has no pulse, so no pulse can overlap the next one.
         rc::validate_rc(c.rc, c.core.pixel.c_a_f, c.core.switches.pulse_width_s,
                         c.core.sequencer.t_adj_s < c.core.sequencer.t_max_s ? c.core.sequencer.t_adj_s : 0.0);
-    if (c.tuner.policy != "fixed" && c.tuner.delta_t_adj_s < c.core.switches.pulse_width_s)
+    if (c.tuner.policy != tuner::PolicyKind::fixed && c.tuner.delta_t_adj_s < c.core.switches.pulse_width_s)
         throw config::ConfigError(fmt::format(
             "tuner.delta_t_adj = {} s is shorter than switches.pulse_width = {} s: the first tuned T_adj would overlap its pulses",
             c.tuner.delta_t_adj_s, c.core.switches.pulse_width_s));
@@ -159,7 +159,7 @@ void apply_scenario_extras(FullConfig& c)
         throw config::ConfigError(
             fmt::format("scenario.dim_frame = {} and sequence.illumination both set the illumination: use one of them",
                         x.dim_frame));
-    seq.illumination.interpolation = "step";
+    seq.illumination.interpolation = stimuli::Interpolation::step;
     seq.illumination.keys = {{0, 1.0}, {x.dim_frame, x.dim_factor}};
     seq.illumination.origin = "scenario.dim_frame";
     if (x.window_light) {

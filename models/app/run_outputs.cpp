@@ -218,7 +218,7 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
     if (!t_adj_s_per_frame_.empty()) {
         const auto& d = last_.decision;
         j["final_tuner_state"] = {
-            {"policy", cfg_.tuner.policy},
+            {"policy", tuner::name(cfg_.tuner.policy)},
             {"phase", tuner::phase_name(d.phase)},
             {"event", d.event},
             {"next_t_adj_s", d.next_t_adj_s},

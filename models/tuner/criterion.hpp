@@ -6,6 +6,8 @@
 // docs/models/tuner.md.
 #pragma once
 
+#include "tuner/tuner_variants.hpp"
+
 #include <opencv2/core.hpp>
 
 #include <memory>
@@ -27,6 +29,8 @@ public:
 
 // name: corr | emd | ks | flat | equalize_hist.  Anything else throws
 // config::ConfigError naming tuner.criterion.
+std::unique_ptr<Criterion> make_criterion(CriterionKind kind);
+// By name (the table of tuner_variants.hpp), for tests and tools.
 std::unique_ptr<Criterion> make_criterion(const std::string& name);
 
 }  // namespace sehdr::tuner

@@ -14,12 +14,12 @@ PaperPolicy::PaperPolicy(const TunerConfig& cfg, std::int64_t pixel_count, doubl
       k2_(cfg.k2),
       tol_s_(cfg.t_adj_match_tolerance_s),
       pixels_(pixel_count),
-      track_(cfg.locked_tracking == "track"),
+      track_(cfg.locked_tracking == LockedTracking::track),
       cap_stops_(cfg.cap_stops),
-      sat_strict_(cfg.sat_compare == "strict"),
-      corr_strict_(cfg.corr_compare == "strict"),
-      restart_both_(cfg.restart_rule == "both"),
-      ignore_stale_(cfg.stale_frames == "ignore")
+      sat_strict_(cfg.sat_compare == Compare::strict),
+      corr_strict_(cfg.corr_compare == Compare::strict),
+      restart_both_(cfg.restart_rule == RestartRule::both),
+      ignore_stale_(cfg.stale_frames == StaleFrames::ignore)
 {
     validate_tuner(cfg);
     if (pixel_count <= 0) throw std::invalid_argument("PaperPolicy: pixel_count must be > 0");

@@ -13,12 +13,14 @@ std::unique_ptr<Policy> make_policy(const TunerConfig& cfg, std::int64_t pixel_c
                                     double initial_t_adj_s)
 {
     validate_tuner(cfg);
-    if (cfg.policy == "fixed") return std::make_unique<FixedPolicy>(initial_t_adj_s);
-    if (cfg.policy == "paper") return std::make_unique<PaperPolicy>(cfg, pixel_count, t_max_s);
-    if (cfg.policy == "from_previous") return std::make_unique<FromPreviousPolicy>(cfg, pixel_count, t_max_s);
-    if (cfg.policy == "dynamic_step") return std::make_unique<DynamicStepPolicy>(cfg, pixel_count, t_max_s);
-    if (cfg.policy == "golden") return std::make_unique<GoldenPolicy>(cfg, pixel_count, t_max_s);
-    throw config::ConfigError("tuner.policy: unknown policy '" + cfg.policy + "'");
+    switch (cfg.policy) {
+    case PolicyKind::fixed: return std::make_unique<FixedPolicy>(initial_t_adj_s);
+    case PolicyKind::paper: return std::make_unique<PaperPolicy>(cfg, pixel_count, t_max_s);
+    case PolicyKind::from_previous: return std::make_unique<FromPreviousPolicy>(cfg, pixel_count, t_max_s);
+    case PolicyKind::dynamic_step: return std::make_unique<DynamicStepPolicy>(cfg, pixel_count, t_max_s);
+    case PolicyKind::golden: return std::make_unique<GoldenPolicy>(cfg, pixel_count, t_max_s);
+    }
+    throw config::ConfigError("tuner.policy: unknown policy #" + std::to_string(int(cfg.policy)));
 }
 
 std::vector<Decision> replay(const TunerConfig& cfg, std::int64_t pixel_count, double t_max_s, double initial_t_adj_s,

@@ -16,9 +16,9 @@ SearchPolicy::SearchPolicy(const TunerConfig& cfg, std::int64_t pixel_count, dou
       sat_weight_(cfg.sat_weight),
       min_gain_(cfg.min_gain),
       pixels_(pixel_count),
-      track_(cfg.locked_tracking == "track"),
-      restart_both_(cfg.restart_rule == "both"),
-      ignore_stale_(cfg.stale_frames == "ignore")
+      track_(cfg.locked_tracking == LockedTracking::track),
+      restart_both_(cfg.restart_rule == RestartRule::both),
+      ignore_stale_(cfg.stale_frames == StaleFrames::ignore)
 {
     validate_tuner(cfg);
     if (pixel_count <= 0) throw std::invalid_argument("search policy: pixel_count must be > 0");

@@ -13,11 +13,6 @@ namespace sehdr::tuner {
 namespace {
 
 constexpr double k_inf = std::numeric_limits<double>::infinity();
-const std::vector<std::string> k_criteria{"corr", "emd", "ks", "flat", "equalize_hist"};
-const std::vector<std::string> k_tracking{"hold", "track"};
-const std::vector<std::string> k_compare{"strict", "non_strict"};
-const std::vector<std::string> k_restart{"both", "either"};
-const std::vector<std::string> k_stale{"ignore", "evaluate"};
 
 [[noreturn]] void fail(const std::string& key, const std::string& what)
 {
@@ -31,27 +26,26 @@ std::string show(double v)
     return os.str();
 }
 
-void check_choice(const std::string& key, const std::string& v, const std::vector<std::string>& c)
+// A TunerConfig built in code may hold a value outside its table (a cast).
+template <class E>
+void check_choice(const std::string& key, E v)
 {
-    if (std::find(c.begin(), c.end(), v) != c.end()) return;
-    std::string list;
-    for (const auto& s : c) list += (list.empty() ? "" : ", ") + s;
-    fail(key, "unknown value '" + v + "' (expected one of: " + list + ")");
+    if (!in_table(v))
+        fail(key, "unknown value #" + std::to_string(int(v)) + " (expected one of: " + name_list_text<E>() + ")");
 }
 
 }  // namespace
 
 const std::vector<std::string>& tuner_policy_names()
 {
-    static const std::vector<std::string> names{"fixed", "paper", "from_previous", "dynamic_step", "golden"};
-    return names;
+    static const std::vector<std::string> l = name_list<PolicyKind>();
+    return l;
 }
 
 void register_tuner_params(config::Registry& reg, TunerConfig& cfg)
 {
-    const std::vector<std::string>& k_policies = tuner_policy_names();
     const TunerConfig d;  // the defaults live in the struct's initialisers
-    reg.add_choice("tuner.policy", &cfg.policy, d.policy, k_policies)
+    reg.add_enum("tuner.policy", &cfg.policy, d.policy, names(PolicyKind{}))
         .describe("host tuning policy: fixed (T_adj stays at sequencer.t_adj), paper "
                   "(the reconstructed flowchart of the paper's Fig. 4), from_previous "
                   "(fixed-step climb both ways from the last optimum), dynamic_step (step "
@@ -82,7 +76,7 @@ void register_tuner_params(config::Registry& reg, TunerConfig& cfg)
         .open_above()
         .describe("restart sensitivity: locked restarts when corr < k2*prev_corr (and sat "
                   "test); 0 < k2 < 1 (paper: 0.8)");
-    reg.add_choice("tuner.criterion", &cfg.criterion, d.criterion, k_criteria)
+    reg.add_enum("tuner.criterion", &cfg.criterion, d.criterion, names(CriterionKind{}))
         .describe("histogram quality figure used as corr: corr = correlation of the "
                   "origin-pinned cumulative histogram with the ideal linear CDF; emd = "
                   "1 - 2*W1 to uniform; ks = 1 - Kolmogorov-Smirnov distance; flat and "
@@ -100,22 +94,22 @@ void register_tuner_params(config::Registry& reg, TunerConfig& cfg)
         .describe("row bands histogrammed concurrently (cv::calcHist per band, summed); 1 = "
                   "one calcHist call; 0 = auto (OpenCV threads, >= 32768 pixels per band); "
                   "changes the host compute time only, never a result");
-    reg.add_choice("tuner.locked_tracking", &cfg.locked_tracking, d.locked_tracking, k_tracking)
+    reg.add_enum("tuner.locked_tracking", &cfg.locked_tracking, d.locked_tracking, names(LockedTracking{}))
         .describe("locked phase: hold = compare with the metrics of the locked optimum; "
                   "track = compare with the previous locked frame");
     reg.add_bool("tuner.cap_stops", &cfg.cap_stops, d.cap_stops)
         .describe("an improving frame captured at T_adj = T_max locks at once (true) or "
                   "T_adj stays at T_max and is evaluated again (false, literal flowchart)");
-    reg.add_choice("tuner.sat_compare", &cfg.sat_compare, d.sat_compare, k_compare)
+    reg.add_enum("tuner.sat_compare", &cfg.sat_compare, d.sat_compare, names(Compare{}))
         .describe("tuning improvement test on saturated pixels: strict (sat < prev_sat) "
                   "or non_strict (sat <= prev_sat)");
-    reg.add_choice("tuner.corr_compare", &cfg.corr_compare, d.corr_compare, k_compare)
+    reg.add_enum("tuner.corr_compare", &cfg.corr_compare, d.corr_compare, names(Compare{}))
         .describe("tuning improvement test on corr: strict (corr > prev_corr) or "
                   "non_strict (corr >= prev_corr)");
-    reg.add_choice("tuner.restart_rule", &cfg.restart_rule, d.restart_rule, k_restart)
+    reg.add_enum("tuner.restart_rule", &cfg.restart_rule, d.restart_rule, names(RestartRule{}))
         .describe("locked restart needs both the sat rise and the corr drop (paper) or "
                   "either");
-    reg.add_choice("tuner.stale_frames", &cfg.stale_frames, d.stale_frames, k_stale)
+    reg.add_enum("tuner.stale_frames", &cfg.stale_frames, d.stale_frames, names(StaleFrames{}))
         .describe("frames captured with a T_adj other than the one under evaluation (late "
                   "register write, duplicated frame): ignore (reported as pending) or "
                   "evaluate as if captured with the commanded T_adj");
@@ -128,16 +122,16 @@ void register_tuner_params(config::Registry& reg, TunerConfig& cfg)
 
 void validate_tuner(const TunerConfig& c)
 {
-    check_choice("tuner.policy", c.policy, tuner_policy_names());
+    check_choice("tuner.policy", c.policy);
     if (!(c.sat_weight >= 0.0 && c.sat_weight <= 1e6))
         fail("tuner.sat_weight", "must be in [0, 1e6], got " + show(c.sat_weight));
     if (!(c.min_gain >= 0.0 && c.min_gain <= 1.0)) fail("tuner.min_gain", "must be in [0, 1], got " + show(c.min_gain));
-    check_choice("tuner.criterion", c.criterion, k_criteria);
-    check_choice("tuner.locked_tracking", c.locked_tracking, k_tracking);
-    check_choice("tuner.sat_compare", c.sat_compare, k_compare);
-    check_choice("tuner.corr_compare", c.corr_compare, k_compare);
-    check_choice("tuner.restart_rule", c.restart_rule, k_restart);
-    check_choice("tuner.stale_frames", c.stale_frames, k_stale);
+    check_choice("tuner.criterion", c.criterion);
+    check_choice("tuner.locked_tracking", c.locked_tracking);
+    check_choice("tuner.sat_compare", c.sat_compare);
+    check_choice("tuner.corr_compare", c.corr_compare);
+    check_choice("tuner.restart_rule", c.restart_rule);
+    check_choice("tuner.stale_frames", c.stale_frames);
     // Written as negations so that NaN is refused too.
     if (!(c.delta_t_adj_s > 0.0) || !std::isfinite(c.delta_t_adj_s))
         fail("tuner.delta_t_adj", "must be a positive time in s, got " + show(c.delta_t_adj_s));

@@ -7,6 +7,8 @@
 // defaults below are the single source of both.
 #pragma once
 
+#include "tuner/tuner_variants.hpp"
+
 #include <string>
 #include <vector>
 
@@ -20,7 +22,7 @@ struct TunerConfig {
     // tuner.policy: "fixed" (T_adj never changes), "paper" (the flowchart), or
     // a search policy: "from_previous", "dynamic_step", "golden"
     // (docs/models/tuner.md).  The list is tuner_policy_names().
-    std::string policy = "paper";
+    PolicyKind policy = PolicyKind::paper;
     // tuner.sat_weight [-], >= 0: the search policies maximise
     // J = corr − sat_weight·sat/(W·H); the paper and fixed policies ignore it.
     double sat_weight = 1.0;
@@ -38,7 +40,7 @@ struct TunerConfig {
     // tuner.criterion: the `corr` figure. "corr" = pinned-CDF correlation
     // (default), "emd", "ks", and the literal, degenerate "flat" and
     // "equalize_hist" readings (docs/models/tuner.md says why they fail).
-    std::string criterion = "corr";
+    CriterionKind criterion = CriterionKind::corr;
     // tuner.histogram_bins [-]: 0 = the decision grid: one bin per ADC code up
     // to 8 bits, and above 8 bits the paper's 256 levels (each code's count
     // split across the 8-bit level edge it straddles, sat = the codes with
@@ -58,7 +60,7 @@ struct TunerConfig {
     // the locked optimum, so a slow illumination drift accumulates until it
     // triggers a restart; "track" refreshes them with every locked frame, so
     // only a frame-to-frame jump can trigger one.
-    std::string locked_tracking = "hold";
+    LockedTracking locked_tracking = LockedTracking::hold;
     // tuner.cap_stops: true = an improving frame captured at T_adj = T_max
     // locks there at once (there is no larger value to try); false = literal
     // flowchart: T_adj stays at T_max and the next frame at the same value is
@@ -67,16 +69,16 @@ struct TunerConfig {
     // tuner.sat_compare / tuner.corr_compare: "strict" (sat < prev_sat,
     // corr > prev_corr: the paper's "reduce" and "better") or "non_strict"
     // (<=, >=).  Non-strict sat lets a scene without saturation tune on corr.
-    std::string sat_compare = "strict";
-    std::string corr_compare = "strict";
+    Compare sat_compare = Compare::strict;
+    Compare corr_compare = Compare::strict;
     // tuner.restart_rule: "both" (the paper's "concurrent increase of saturated
     // pixels and decrease of correlation") or "either".
-    std::string restart_rule = "both";
+    RestartRule restart_rule = RestartRule::both;
     // tuner.stale_frames: a frame captured with a T_adj other than the one under
     // evaluation (late write, duplicated frame) is "ignore"d (event "pending",
     // default) or "evaluate"d as if it had been captured with the commanded
     // value (the delay-unaware reading; stops early when writes land late).
-    std::string stale_frames = "ignore";
+    StaleFrames stale_frames = StaleFrames::ignore;
     // tuner.t_adj_match_tolerance [s]: |captured − commanded| at or below this
     // counts as the same T_adj (absorbs register quantisation); must stay below
     // delta_t_adj/2 so that neighbouring steps are never confused.
@@ -84,7 +86,7 @@ struct TunerConfig {
 };
 
 // Every value tuner.policy accepts, in the order `sehdr params` lists them
-// (the single list: the registry's choices and validate_tuner use it).
+// (the names of tuner_variants.hpp: the registry's choices and validate_tuner use them).
 const std::vector<std::string>& tuner_policy_names();
 
 // Registers every key above under "tuner." with default, unit, range and

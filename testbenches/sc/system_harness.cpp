@@ -16,7 +16,7 @@ app::FullConfig test_config(int w, int h)
     cfg.core.array.height = h;
     cfg.core.sequencer.t_row_s = 1e-6;
     cfg.core.output.vcd_samples_per_frame = 50;
-    cfg.tuner.policy = "fixed";
+    cfg.tuner.policy = sehdr::tuner::PolicyKind::fixed;
     return cfg;
 }
 

@@ -101,7 +101,7 @@ TEST_CASE("FPGA pixel port: read, unmapped row, misaligned, wrong length and byt
 TEST_CASE("host frame port: transfers without metadata, reads, wrong sizes and byte enables are refused", "[tlm]")
 {
     tuner::TunerConfig tc;
-    tc.policy = "fixed";
+    tc.policy = sehdr::tuner::PolicyKind::fixed;
     sc::host_tuner host("host", std::make_unique<tuner::MetricsEngine>(8, 0, tuner::make_criterion("corr")),
                         tuner::make_policy(tc, 32, 0.1, 0.0));
     sc_core::sc_signal<bool> irq("irq", true);  // as if the FPGA had raised FRAME_IRQ

@@ -72,8 +72,8 @@ TEST_CASE("crop takes the window at scene.crop_x, scene.crop_y", "[stimuli][fit]
     REQUIRE(cv::imwrite(p, m));
     SceneConfig cfg;
     cfg.file = p;
-    cfg.units = "photocurrent";
-    cfg.fit = "crop";
+    cfg.units = sehdr::stimuli::SceneUnits::photocurrent;
+    cfg.fit = sehdr::stimuli::SceneFit::crop;
     cfg.crop_x = 7;
     cfg.crop_y = 4;
     const auto f = make_stimulus(cfg, 10, 8)->frame(0, 0.1).photocurrent_a;
@@ -92,7 +92,7 @@ TEST_CASE("crop outside the image is refused naming the offsets and the file", "
     REQUIRE(cv::imwrite(p, cv::Mat(20, 30, CV_32F, cv::Scalar(1.0))));
     SceneConfig cfg;
     cfg.file = p;
-    cfg.fit = "crop";
+    cfg.fit = sehdr::stimuli::SceneFit::crop;
     cfg.crop_x = 21;
     CHECK_THROWS_WITH(make_stimulus(cfg, 10, 8), Contains("scene.crop_x = 21") && Contains(p) && Contains("30x20"));
     cfg.crop_x = 0;

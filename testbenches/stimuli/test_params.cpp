@@ -81,7 +81,7 @@ sequence:
     CHECK(c.file == "builtin:step_wedge");
     CHECK(c.builtin.steps == 6);
     CHECK(c.radiometry.pitch_m == 10e-6);
-    CHECK(c.units == "luminance");
+    CHECK(c.units == sehdr::stimuli::SceneUnits::luminance);
     REQUIRE(c.sequence.illumination.keys.size() == 2);
     CHECK(c.sequence.lights.at(0).gain == 3.0);
     CHECK(c.sequence.flicker.segments == 4);

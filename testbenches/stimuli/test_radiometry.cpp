@@ -36,7 +36,7 @@ TEST_CASE("photocurrent units: value x scale amperes", "[stimuli][radiometry]")
 {
     SceneConfig cfg;
     cfg.file = scene_file("stim-units-pc", 2.5f);
-    cfg.units = "photocurrent";
+    cfg.units = sehdr::stimuli::SceneUnits::photocurrent;
     cfg.scale = 1e-12;
     const auto f = load(cfg);
     CHECK(f(1, 1) == 2.5e-12);
@@ -49,7 +49,7 @@ TEST_CASE("illuminance units: 10 lx on a default pixel gives 0.3147 pA", "[stimu
     //   = 2.00272e-20 · 3.8416e-10 · 4.09068e15 · 10 = 3.14723e-13 A.
     SceneConfig cfg;
     cfg.file = scene_file("stim-units-lux", 10.0f);
-    cfg.units = "illuminance";
+    cfg.units = sehdr::stimuli::SceneUnits::illuminance;
     CHECK(load(cfg)(1, 2) == Approx(3.14723e-13).epsilon(1e-5));
 }
 
@@ -60,7 +60,7 @@ TEST_CASE("luminance units: 100 cd/m2 at f/2, T = 0.9 gives 17.67 lx and 0.5562 
     CHECK(lux_per_luminance(r) * 100.0 == Approx(17.6715).epsilon(1e-5));
     SceneConfig cfg;
     cfg.file = scene_file("stim-units-nit", 100.0f);
-    cfg.units = "luminance";
+    cfg.units = sehdr::stimuli::SceneUnits::luminance;
     CHECK(load(cfg)(1, 3) == Approx(5.56161e-13).epsilon(1e-5));
 }
 
@@ -70,7 +70,7 @@ TEST_CASE("luminance units follow every radiometric key", "[stimuli][radiometry]
     // E = π·4/(4·1.96) = 1.602853 lx; I = 1.602176634e-19·0.8·0.5·1e-10·1e16·1.602853 = 1.027222e-13 A.
     SceneConfig cfg;
     cfg.file = scene_file("stim-units-keys", 4.0f);
-    cfg.units = "luminance";
+    cfg.units = sehdr::stimuli::SceneUnits::luminance;
     cfg.radiometry = {10e-6, 0.5, 0.8, 1.4, 1.0, 1e16};
     CHECK(load(cfg)(1, 1) == Approx(1.027222e-13).epsilon(1e-6));
 }
@@ -80,7 +80,7 @@ TEST_CASE("relative units: frame 0's mean is scene.mean_photocurrent, ratios kep
     // Values v·{2, 1 ×7}: mean 9v/8, so (0,0) → 2·8/9·I_mean, the rest 8/9·I_mean.
     SceneConfig cfg;
     cfg.file = scene_file("stim-units-rel", 1234.5f);
-    cfg.units = "relative";
+    cfg.units = sehdr::stimuli::SceneUnits::relative;
     cfg.mean_photocurrent_a = 3e-12;
     const auto f = load(cfg);
     CHECK(cv::mean(f)[0] == Approx(3e-12).epsilon(1e-14));
@@ -92,7 +92,7 @@ TEST_CASE("bad radiometric values are refused naming the key", "[stimuli][radiom
 {
     const auto refused = [](auto mutate) {
         SceneConfig cfg;
-        cfg.units = "luminance";
+        cfg.units = sehdr::stimuli::SceneUnits::luminance;
         mutate(cfg);
         return [cfg] { make_stimulus(cfg, 8, 8); };
     };
@@ -105,14 +105,16 @@ TEST_CASE("bad radiometric values are refused naming the key", "[stimuli][radiom
                       Contains("optics.transmission = 1.1"));
     CHECK_THROWS_WITH(refused([](SceneConfig& c) { c.mean_photocurrent_a = 0; })(),
                       Contains("scene.mean_photocurrent = 0"));
-    CHECK_THROWS_WITH(refused([](SceneConfig& c) { c.units = "volts"; })(), Contains("scene.units = volts"));
+    // Only a cast gets past the registry's name table.
+    CHECK_THROWS_WITH(refused([](SceneConfig& c) { c.units = static_cast<sehdr::stimuli::SceneUnits>(9); })(),
+                      Contains("scene.units = #9") && Contains("luminance"));
 }
 
 TEST_CASE("builtin scenes refuse photocurrent and illuminance units", "[stimuli][radiometry][errors]")
 {
     SceneConfig cfg;
     for (const char* u : {"photocurrent", "illuminance"}) {
-        cfg.units = u;
+        REQUIRE(sehdr::stimuli::from_name(std::string(u), cfg.units));
         CHECK_THROWS_WITH(make_stimulus(cfg, 8, 8), Contains(std::string("scene.units = ") + u) &&
                                                         Contains("builtin:room") && Contains("luminance"));
     }

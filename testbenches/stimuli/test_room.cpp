@@ -124,7 +124,7 @@ TEST_CASE("default stimulus is builtin:room at the mean photocurrent with consta
 {
     const SceneConfig cfg;
     CHECK(cfg.file == "builtin:room");
-    CHECK(cfg.units == "relative");
+    CHECK(cfg.units == sehdr::stimuli::SceneUnits::relative);
     CHECK(cfg.mean_photocurrent_a == 1.5e-12);
     const auto src = make_stimulus(cfg, 320, 240);
     CHECK(src->width() == 320);
@@ -149,7 +149,7 @@ TEST_CASE("default stimulus is builtin:room at the mean photocurrent with consta
 TEST_CASE("room in luminance units gives physical photocurrents", "[stimuli][room][radiometry]")
 {
     SceneConfig cfg;
-    cfg.units = "luminance";
+    cfg.units = sehdr::stimuli::SceneUnits::luminance;
     const auto f = make_stimulus(cfg, 320, 240)->frame(0, 0.1);
     const cv::Mat_<double> l = room_scene(320, 240, cfg.seed);
     // Per-pixel factor: q·QE·FF·p²·K·π·T/(4N²) with the defaults (hand value below).

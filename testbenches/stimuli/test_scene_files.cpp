@@ -38,8 +38,8 @@ cv::Mat_<double> via_stimulus(const fs::path& path, int w, int h, double scale =
 {
     SceneConfig cfg;
     cfg.file = path.string();
-    cfg.units = "photocurrent";
-    cfg.fit = "exact";
+    cfg.units = sehdr::stimuli::SceneUnits::photocurrent;
+    cfg.fit = sehdr::stimuli::SceneFit::exact;
     cfg.scale = scale;
     return make_stimulus(cfg, w, h)->frame(0, 0.1).photocurrent_a;
 }

@@ -39,8 +39,8 @@ fs::path write_frames(const std::string& name, int n)
 SceneConfig photocurrent_files(const fs::path& dir, int n)
 {
     SceneConfig c;
-    c.units = "photocurrent";
-    c.fit = "exact";
+    c.units = sehdr::stimuli::SceneUnits::photocurrent;
+    c.fit = sehdr::stimuli::SceneFit::exact;
     c.scale = 1e-12;
     c.sequence.files = parse_files(YAML::Load(fmt_pattern(dir, n)), "test.yaml:3");
     return c;
@@ -58,7 +58,7 @@ TEST_CASE("a file sequence gives file k at frame k, then loops or holds", "[stim
     CHECK(src->frame(0, 0.1).photocurrent_a(2, 3) == 1e-12);
     CHECK(src->frame(2, 0.1).photocurrent_a(2, 3) == 3e-12);
     CHECK(src->frame(4, 0.1).photocurrent_a(2, 3) == 2e-12);  // loop: 4 % 3 = 1
-    c.sequence.after_end = "hold";
+    c.sequence.after_end = sehdr::stimuli::AfterEnd::hold;
     src = make_stimulus(c, 8, 6);
     CHECK(src->frame(4, 0.1).photocurrent_a(2, 3) == 3e-12);
 }
@@ -67,7 +67,7 @@ TEST_CASE("relative units scale a file sequence by frame 0 only", "[stimuli][seq
 {
     const auto dir = write_frames("stim-seq-rel", 3);
     SceneConfig c = photocurrent_files(dir, 3);
-    c.units = "relative";
+    c.units = sehdr::stimuli::SceneUnits::relative;
     const auto src = make_stimulus(c, 8, 6);
     CHECK(cv::mean(src->frame(0, 0.1).photocurrent_a)[0] == Approx(1.5e-12).epsilon(1e-15));
     CHECK(cv::mean(src->frame(2, 0.1).photocurrent_a)[0] == Approx(4.5e-12).epsilon(1e-15));  // 3x brighter file
@@ -186,17 +186,17 @@ TEST_CASE("pan moves the crop window linearly, area-sampling sub-pixel steps", "
     REQUIRE(cv::imwrite(p, m));
     SceneConfig c;
     c.file = p;
-    c.units = "photocurrent";
-    c.fit = "crop";
+    c.units = sehdr::stimuli::SceneUnits::photocurrent;
+    c.fit = sehdr::stimuli::SceneFit::crop;
     c.sequence.pan = parse_pan(YAML::Load("{from: [0, 0], to: [30, 0], frames: [0, 20]}"), "t");
     const auto src = make_stimulus(c, 10, 10);
     CHECK(src->frame(0, 0.1).photocurrent_a(0, 0) == 1.0);
     CHECK(src->frame(20, 0.1).photocurrent_a(5, 9) == 40.0);
     CHECK(src->frame(25, 0.1).photocurrent_a(5, 9) == 40.0);        // held after the end
     CHECK(src->frame(1, 0.1).photocurrent_a(0, 0) == Approx(2.5));  // offset 1.5: mean of columns 1..2 (+1)
-    c.fit = "resize";
+    c.fit = sehdr::stimuli::SceneFit::resize;
     CHECK_THROWS_WITH(make_stimulus(c, 10, 10), Contains("sequence.pan") && Contains("scene.fit = crop"));
-    c.fit = "crop";
+    c.fit = sehdr::stimuli::SceneFit::crop;
     c.sequence.pan = parse_pan(YAML::Load("{from: [0, 0], to: [30.5, 0], frames: [0, 20]}"), "run.yaml:20");
     CHECK_THROWS_WITH(make_stimulus(c, 10, 10),
                       Contains("sequence.pan.to") && Contains("run.yaml:20") && Contains("40x10"));
@@ -205,7 +205,7 @@ TEST_CASE("pan moves the crop window linearly, area-sampling sub-pixel steps", "
 TEST_CASE("pan over a builtin scene generates a scene that holds the path", "[stimuli][sequence]")
 {
     SceneConfig c;
-    c.fit = "crop";
+    c.fit = sehdr::stimuli::SceneFit::crop;
     c.sequence.pan = parse_pan(YAML::Load("{from: [0, 0], to: [64, 0], frames: [0, 8]}"), "t");
     const auto src = make_stimulus(c, 64, 48);
     // Frame 8's window starts where frame 0's ended: its first column is new content.

@@ -36,7 +36,7 @@ TEST_CASE("shared scene resized to QVGA keeps its mean and most of its span", "[
     const auto path = (sehdr::testing::shared_dir() / "scenes" / "hdr" / "memorial_o876.hdr").string();
     SceneConfig c;
     c.file = path;
-    c.units = "photocurrent";
+    c.units = sehdr::stimuli::SceneUnits::photocurrent;
     c.scale = 1e-12;
     const auto full = load_scene_file(path, "scene.file");
     const auto f = make_stimulus(c, 320, 240)->frame(0, 0.1).photocurrent_a;
@@ -44,7 +44,7 @@ TEST_CASE("shared scene resized to QVGA keeps its mean and most of its span", "[
     CHECK(cv::mean(f)[0] == Approx(1e-12 * cv::mean(full)[0]).epsilon(1e-9));
     CHECK(span_db(f) > 80.0);
     // With relative units the QVGA mean is the configured one.
-    c.units = "relative";
+    c.units = sehdr::stimuli::SceneUnits::relative;
     CHECK(cv::mean(make_stimulus(c, 320, 240)->frame(0, 0.1).photocurrent_a)[0] == Approx(1.5e-12).epsilon(1e-12));
 }
 

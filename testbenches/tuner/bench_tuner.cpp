@@ -48,7 +48,7 @@ void BM_tuner_frame(benchmark::State& state, const char* criterion, int bits, in
     using namespace sehdr::tuner;
     const cv::Mat frame = realistic_frame(bits);
     TunerConfig cfg;
-    cfg.criterion = criterion;
+    from_name(std::string(criterion), cfg.criterion);
     cfg.histogram_threads = threads;
     MetricsEngine engine(bits, cfg.histogram_bins, make_criterion(cfg.criterion), cfg.histogram_threads);
     auto policy = make_policy(cfg, static_cast<std::int64_t>(frame.total()), 100e-3, 0.0);
@@ -77,7 +77,7 @@ void BM_tuner_policy(benchmark::State& state, const char* policy, int bits)
     using namespace sehdr::tuner;
     const cv::Mat frame = realistic_frame(bits);
     TunerConfig cfg;
-    cfg.policy = policy;
+    from_name(std::string(policy), cfg.policy);
     MetricsEngine engine(bits, cfg.histogram_bins, make_criterion(cfg.criterion), cfg.histogram_threads);
     auto p = make_policy(cfg, static_cast<std::int64_t>(frame.total()), 100e-3, 0.0);
     FrameMetrics m;
@@ -101,7 +101,7 @@ void BM_tuner_policy_step(benchmark::State& state, const char* policy)
 {
     using namespace sehdr::tuner;
     TunerConfig cfg;
-    cfg.policy = policy;
+    from_name(std::string(policy), cfg.policy);
     constexpr std::int64_t pixels = 320 * 240;
     auto p = make_policy(cfg, pixels, 100e-3, 0.0);
     double t_adj = p->initial_command_s();

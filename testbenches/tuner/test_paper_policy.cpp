@@ -113,12 +113,12 @@ TEST_CASE("paper: strict comparisons stop on equal sat, non_strict carries on", 
     strict.observe(obs(0.0, 500, 0.90));
     CHECK(strict.observe(obs(k_dt, 500, 0.95)).event == "stop");
     TunerConfig c;
-    c.sat_compare = "non_strict";
+    c.sat_compare = sehdr::tuner::Compare::non_strict;
     PaperPolicy loose = paper(c);
     loose.observe(obs(0.0, 500, 0.90));
     CHECK(loose.observe(obs(k_dt, 500, 0.95)).event == "improve");
     CHECK(loose.observe(obs(2 * k_dt, 500, 0.95)).event == "stop");  // corr still strict
-    c.corr_compare = "non_strict";
+    c.corr_compare = sehdr::tuner::Compare::non_strict;
     PaperPolicy looser = paper(c);
     looser.observe(obs(0.0, 500, 0.90));
     CHECK(looser.observe(obs(k_dt, 500, 0.90)).event == "improve");
@@ -139,7 +139,7 @@ TEST_CASE("paper: locked holds T_adj and, by default, the optimum's metrics", "[
 TEST_CASE("paper: locked_tracking = track refreshes prev_* with every locked frame", "[tuner][policy]")
 {
     TunerConfig c;
-    c.locked_tracking = "track";
+    c.locked_tracking = sehdr::tuner::LockedTracking::track;
     PaperPolicy p = locked_at_5p6ms(c);
     const Decision d = p.observe(obs(5.6e-3, 900, 0.95));
     CHECK(d.event == "lock_hold");
@@ -197,7 +197,7 @@ TEST_CASE("paper: a restart needs both changes, either alone holds", "[tuner][po
     CHECK(p.observe(obs(5.6e-3, 800, 0.10)).event == "lock_hold");   // only corr fell
     CHECK(p.observe(obs(5.6e-3, 960, 0.70)).event == "lock_hold");   // sat == k1*prev: strict
     TunerConfig c;
-    c.restart_rule = "either";
+    c.restart_rule = sehdr::tuner::RestartRule::either;
     PaperPolicy q = locked_at_5p6ms(c);
     CHECK(q.observe(obs(5.6e-3, 5000, 0.97)).event == "restart");
 }
@@ -261,7 +261,7 @@ TEST_CASE("paper: locked with prev_sat = 0, one saturated pixel plus a corr drop
 TEST_CASE("paper: non_strict sat lets a scene without saturation tune on corr", "[tuner][policy]")
 {
     TunerConfig c;
-    c.sat_compare = "non_strict";
+    c.sat_compare = sehdr::tuner::Compare::non_strict;
     PaperPolicy p = paper(c);
     double t = 0;
     std::string ev;
@@ -348,7 +348,7 @@ TEST_CASE("paper: one- and two-frame write delay and repeated frames settle on t
 TEST_CASE("paper: stale_frames = evaluate stops early under a one-frame delay", "[tuner][policy][timing]")
 {
     TunerConfig c;
-    c.stale_frames = "evaluate";
+    c.stale_frames = sehdr::tuner::StaleFrames::evaluate;
     PaperPolicy p = paper(c);
     const auto r = run_loop(p, peaked_scene(k_dt, 7), 20, 1, 0.0);
     // Frame 1 was captured with T_adj = 0 again but judged as 0.8 ms: sat is not

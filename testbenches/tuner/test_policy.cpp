@@ -15,7 +15,7 @@ constexpr std::int64_t k_pixels = 320 * 240;
 TEST_CASE("fixed: keeps the initial T_adj and reports phase fixed", "[tuner][policy]")
 {
     TunerConfig c;
-    c.policy = "fixed";
+    c.policy = sehdr::tuner::PolicyKind::fixed;
     auto p = make_policy(c, k_pixels, 100e-3, 4.0e-3);
     CHECK(p->name() == "fixed");
     CHECK(p->initial_command_s() == 4.0e-3);
@@ -37,8 +37,8 @@ TEST_CASE("make_policy: builds the configured policy and validates first", "[tun
     bad.k1 = 1.0;
     CHECK_THROWS_WITH(make_policy(bad, k_pixels, 100e-3, 0.0), Contains("tuner.k1"));
     TunerConfig unknown;
-    unknown.policy = "gradient";
-    CHECK_THROWS_WITH(make_policy(unknown, k_pixels, 100e-3, 0.0), Contains("tuner.policy") && Contains("gradient"));
+    unknown.policy = static_cast<sehdr::tuner::PolicyKind>(77);
+    CHECK_THROWS_WITH(make_policy(unknown, k_pixels, 100e-3, 0.0), Contains("tuner.policy"));
     CHECK_THROWS_AS(make_policy(TunerConfig{}, 0, 100e-3, 0.0), std::invalid_argument);
     CHECK_THROWS_AS(make_policy(TunerConfig{}, k_pixels, 0.0, 0.0), std::invalid_argument);
 }

@@ -16,7 +16,7 @@ void check_replay(const std::string& policy)
     const auto rows = run_frames("loop-" + policy, k_args + " --set tuner.policy=" + policy);
     REQUIRE(rows.size() == 60);
     tuner::TunerConfig c;
-    c.policy = policy;
+    REQUIRE(tuner::from_name(policy, c.policy));
     const auto dec = tuner::replay(c, 80 * 60, 0.1, 0.0, observations(rows));
     int locks = 0, restarts = 0;
     for (std::size_t i = 0; i < rows.size(); ++i) {

@@ -27,7 +27,7 @@ const std::vector<std::string> k_search{"from_previous", "dynamic_step", "golden
 TunerConfig cfg_for(const std::string& policy)
 {
     TunerConfig c;
-    c.policy = policy;
+    REQUIRE(from_name(policy, c.policy));
     return c;
 }
 
@@ -136,7 +136,7 @@ TEST_CASE("dynamic_step: a far optimum in O(log) frames, fixed step in O(n)", "[
     // sides to ΔT_adj: about 3·log2(75) frames, against 75 at a fixed step.
     CHECK(settle_index(rd) <= 24);
 
-    exact.policy = "from_previous";
+    exact.policy = sehdr::tuner::PolicyKind::from_previous;
     auto fp = make_policy(exact, k_pixels, k_tmax, 0.0);
     const auto rf = run_loop(*fp, s, 120, 0, 0.0);
     REQUIRE(rf.decisions.back().phase == sehdr::tuner::Phase::locked);

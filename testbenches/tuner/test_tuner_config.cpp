@@ -1,8 +1,12 @@
 // Tuner settings: defaults, registry binding, and validation naming the key.
 #include "config/param_registry.hpp"
+#include "tuner/criterion.hpp"
+#include "tuner/policy.hpp"
 #include "tuner/tuner_config.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 
@@ -13,19 +17,19 @@ using sehdr::config::ConfigError;
 TEST_CASE("TunerConfig defaults are the paper's values and validate", "[tuner][config]")
 {
     const TunerConfig c;
-    CHECK(c.policy == "paper");
+    CHECK(c.policy == sehdr::tuner::PolicyKind::paper);
     CHECK(c.delta_t_adj_s == 800e-6);
     CHECK(c.k1 == 1.2);
     CHECK(c.k2 == 0.8);
-    CHECK(c.criterion == "corr");
+    CHECK(c.criterion == sehdr::tuner::CriterionKind::corr);
     CHECK(c.histogram_bins == 0);
     CHECK(c.histogram_threads == 0);
-    CHECK(c.locked_tracking == "hold");
+    CHECK(c.locked_tracking == sehdr::tuner::LockedTracking::hold);
     CHECK_FALSE(c.cap_stops);
-    CHECK(c.sat_compare == "strict");
-    CHECK(c.corr_compare == "strict");
-    CHECK(c.restart_rule == "both");
-    CHECK(c.stale_frames == "ignore");
+    CHECK(c.sat_compare == sehdr::tuner::Compare::strict);
+    CHECK(c.corr_compare == sehdr::tuner::Compare::strict);
+    CHECK(c.restart_rule == sehdr::tuner::RestartRule::both);
+    CHECK(c.stale_frames == sehdr::tuner::StaleFrames::ignore);
     CHECK(c.t_adj_match_tolerance_s == 1e-6);
     CHECK_NOTHROW(validate_tuner(c));
 }
@@ -73,20 +77,45 @@ TEST_CASE("validate_tuner: bins and tolerance are checked, naming their keys", "
     CHECK_THROWS_WITH(validate_tuner(c), Contains("tuner.t_adj_match_tolerance"));
 }
 
-TEST_CASE("validate_tuner: unknown choice strings name their keys", "[tuner][config]")
+TEST_CASE("validate_tuner: a variant outside its name table names its key", "[tuner][config]")
 {
+    // Only a cast can make one (the registry refuses unknown names, below).
     TunerConfig c;
-    c.policy = "gradient";
-    CHECK_THROWS_WITH(validate_tuner(c), Contains("tuner.policy") && Contains("gradient"));
+    c.policy = static_cast<PolicyKind>(77);
+    CHECK_THROWS_WITH(validate_tuner(c), Contains("tuner.policy") && Contains("golden"));
     c = TunerConfig{};
-    c.criterion = "chisq";
+    c.criterion = static_cast<CriterionKind>(77);
     CHECK_THROWS_WITH(validate_tuner(c), Contains("tuner.criterion"));
     c = TunerConfig{};
-    c.locked_tracking = "sometimes";
+    c.locked_tracking = static_cast<LockedTracking>(77);
     CHECK_THROWS_WITH(validate_tuner(c), Contains("tuner.locked_tracking"));
     c = TunerConfig{};
-    c.stale_frames = "drop";
+    c.stale_frames = static_cast<StaleFrames>(77);
     CHECK_THROWS_WITH(validate_tuner(c), Contains("tuner.stale_frames"));
+}
+
+TEST_CASE("tuner variants: one name table per enum, the registry's choices and the factories' names", "[tuner][config]")
+{
+    sehdr::config::Registry reg;
+    TunerConfig c;
+    register_tuner_params(reg, c);
+    CHECK(reg.find("tuner.policy")->choices() == name_list<PolicyKind>());
+    CHECK(reg.find("tuner.criterion")->choices() == name_list<CriterionKind>());
+    CHECK(reg.find("tuner.sat_compare")->choices() == name_list<Compare>());
+    for (const auto& [k, n] : names(PolicyKind{})) {
+        reg.set("tuner.policy", n, "--set");
+        CHECK(c.policy == k);
+        CHECK(name(k) == n);
+        CHECK(make_policy(c, 100, 0.1, 0.0)->name() == n);
+    }
+    for (const auto& [k, n] : names(CriterionKind{})) {
+        reg.set("tuner.criterion", n, "--set");
+        CHECK(c.criterion == k);
+        CHECK(make_criterion(k)->name() == n);
+    }
+    reg.set("tuner.restart_rule", "either", "--set");
+    CHECK(c.restart_rule == RestartRule::either);
+    CHECK(reg.to_json()["tuner"]["restart_rule"] == "either");
 }
 
 TEST_CASE("register_tuner_params: every key has its default, unit and description", "[tuner][config]")
@@ -125,7 +154,7 @@ TEST_CASE("register_tuner_params: --set values land in the struct, bad ones name
     reg.set("tuner.delta_t_adj", "400e-6", "--set");
     reg.set("tuner.cap_stops", "true", "--set");
     CHECK(c.k1 == 1.5);
-    CHECK(c.criterion == "emd");
+    CHECK(c.criterion == sehdr::tuner::CriterionKind::emd);
     CHECK(c.delta_t_adj_s == 400e-6);
     CHECK(c.cap_stops);
     CHECK_THROWS_WITH(reg.set("tuner.k1", "0.9", "--set"), Contains("tuner.k1"));

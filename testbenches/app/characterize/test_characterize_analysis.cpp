@@ -52,7 +52,7 @@ TEST_CASE("characterize analysis: a synthetic linear-model series gives back K, 
     const auto plan = app::plan_characterization(config_12bit());
     REQUIRE(plan.frames() == 2 * plan.dark_frames + 2 * plan.points);
     CHECK(plan.cfg.core.sequencer.linear_test_mode);
-    CHECK(plan.cfg.tuner.policy == "fixed");
+    CHECK(plan.cfg.tuner.policy == sehdr::tuner::PolicyKind::fixed);
     const double mu_d = 40.0, sigma_d = 2.0;  // DN: well above the 0.49 DN quantization limit
     std::mt19937_64 rng(7);
     std::vector<cv::Mat> codes;

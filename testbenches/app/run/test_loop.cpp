@@ -34,8 +34,8 @@ std::vector<CsvRow> run_loop(const std::string& name, const std::string& extra)
 tuner::TunerConfig paper_cfg()
 {
     tuner::TunerConfig c;
-    c.policy = "paper";
-    c.sat_compare = "non_strict";
+    c.policy = sehdr::tuner::PolicyKind::paper;
+    c.sat_compare = sehdr::tuner::Compare::non_strict;
     return c;
 }
 
