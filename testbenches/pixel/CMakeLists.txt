@@ -6,3 +6,6 @@ sehdr_add_test(test_shared_va_system
   SOURCES ${CMAKE_SOURCE_DIR}/testbenches/sc/system_harness.cpp test_shared_va_system.cpp
   LIBS sehdr_app)
 target_include_directories(test_shared_va_system PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/sc)
+
+# The shared-Va pixel with noise, mismatch and finite-RC switches on the array itself.
+sehdr_add_test(test_shared_va_effects SOURCES test_shared_va_effects.cpp LIBS sehdr_app sehdr_noise)

@@ -1,7 +1,9 @@
 // The shared-Va pixel (pixel.va_share = k) through the whole SystemC system,
 // against the block closed form (kernels/closed_form: written independently
 // of models/pixel) and against the limits.  One simulation per TEST_CASE.
+#include "rc/mismatch_redistributor.hpp"
 #include "system_harness.hpp"
+#include "vcd_reader.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -132,4 +134,71 @@ TEST_CASE("shared Va with finite-RC switches on the block grid: a complete pulse
     CHECK(d < 0.01 * lsb);
     for (int y = 0; y < 15; ++y)
         for (int x = 0; x < 23; ++x) REQUIRE(run.frames[0].q_s(y, x) == run.frames[0].q_s(y / 2 * 2, x / 2 * 2));
+}
+
+TEST_CASE("shared Va k = 3 with C_a mismatch through the system: one C_a per block node; probes in one partial "
+          "block trace the same Va and buffer in the VCD",
+          "[pixel][shared_va][mismatch][vcd]")
+{
+    // 31 x 20 pixels, k = 3: 11 x 7 nodes; node (10, 6) holds pixels x = 30, y = 18..19.
+    const int W = 31, H = 20, k = 3, NW = 11, NH = 7;
+    auto cfg = shared_config(W, H, k, 0.2);  // > t_max: each block on its own
+    cfg.core.effects.mismatch_enabled = true;
+    auto& mm = cfg.noise.mismatch;
+    mm.prnu = mm.ratio_sigma = mm.threshold_sigma_v = mm.dsnu = mm.hot_fraction = 0;
+    cfg.rc.mismatch.c_a_sigma_rel = 0.05;
+    auto I = random_plane(W, H, 5e-15, 2.5, 12);
+    I(18, 30) = I(19, 30) = 1e-12;  // the partial block crosses early
+    const auto run = run_system(cfg, I, 1, "sehdr_test_shared_va_probes", {{30, 18}, {30, 19}, {4, 4}});
+    REQUIRE(run.frames.size() >= 1);
+    // The system draws C_a on the node grid (the same plane the RC solver would see).
+    const auto c_a = rc::make_c_a_plane(NW, NH, cfg.core.pixel.c_a_f, 0.05, cfg.rc.mismatch.seed);
+    const auto& p = cfg.core.pixel;
+    const double t_max = cfg.core.sequencer.t_max_s;
+    int stopped = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const double a = block_mean(I, k, x / k, y / k) / (p.m * c_a(y / k, x / k));
+            const double t = std::min(t_max, (p.v_reset_v - p.v_mid_v) / a);
+            stopped += t < t_max;
+            REQUIRE(run.frames[0].q_s(y, x) == Approx(t).epsilon(1e-12));
+        }
+    CHECK(stopped > 0);
+    CHECK(stopped < W * H);
+
+    // Probes: each ends on the frame's Vpx plane; the two of the partial block share their node.
+    REQUIRE(run.probes.size() == 3);
+    for (const auto& pr : run.probes) CHECK(pr.final_vpx_v == Approx(run.frames[0].vpx_v(pr.y, pr.x)).margin(1e-12));
+    const auto vcd = read_vcd(run.vcd.string());
+    for (const char* s : {"chip.probe.p0.va", "chip.probe.p1.va", "chip.probe.p0.buf", "chip.probe.p1.buf",
+                          "chip.probe.p0.vpx", "chip.probe.p1.vpx"})
+        REQUIRE(vcd.count(s));
+    auto same_trace = [&](const std::string& a, const std::string& b) {
+        const auto &ta = vcd.at(a), &tb = vcd.at(b);
+        if (ta.size() != tb.size()) return false;
+        for (std::size_t i = 0; i < ta.size(); ++i)
+            if (ta[i].t != tb[i].t || ta[i].value != tb[i].value) return false;
+        return true;
+    };
+    CHECK(same_trace("chip.probe.p0.va", "chip.probe.p1.va"));
+    CHECK(same_trace("chip.probe.p0.buf", "chip.probe.p1.buf"));
+    CHECK_FALSE(same_trace("chip.probe.p0.va", "chip.probe.p2.va"));
+    // The shared buffer falls at the node's crossing (to the 1 ps tick) when the block stops.
+    const double a = block_mean(I, k, 10, 6) / (p.m * c_a(6, 10));
+    const double t_cross = (p.v_reset_v - p.v_mid_v) / a;
+    std::uint64_t t0 = 0, fall = 0;
+    for (const auto& c : vcd.at("RST"))
+        if (c.value == "0" && c.t > 0) {
+            t0 = c.t;
+            break;
+        }
+    for (const auto& c : vcd.at("chip.probe.p0.buf"))
+        if (c.value == "0" && c.t > t0) {
+            fall = c.t;
+            break;
+        }
+    REQUIRE(t_cross < 0.5 * t_max);
+    REQUIRE(fall > 0);
+    CHECK(double(fall - t0) - t_cross * 1e12 >= 0.0);
+    CHECK(double(fall - t0) - t_cross * 1e12 <= 1.0);
 }
