@@ -589,15 +589,11 @@ int run_compare(const CompareArgs& args)
         // node gives back); nan for baselines and references.
         double ff_sensor = kNaN;
         try {
-            pixel::AreaInputs ai;
-            ai.pitch_m = cfg.scene.radiometry.pitch_m;
-            ai.fill_factor = cfg.scene.radiometry.fill_factor;
-            ai.m = cfg.core.pixel.m;
-            ai.buffer_m2 = cfg.core.pixel.area_buffer_m2;
-            ai.switch_m2 = cfg.core.pixel.area_switch_m2;
-            ai.va_share = cfg.core.pixel.va_share;
-            ff_sensor = pixel::estimate_area(ai).fill_factor_shared;
-        } catch (const std::invalid_argument&) {}
+            ff_sensor = pixel::estimate_area(area_inputs(cfg)).fill_factor_shared;
+        } catch (const std::invalid_argument&) {
+            // Only the paper's pixel gets here (validation refuses k > 1 when it does not fit).
+            ff_sensor = cfg.scene.radiometry.fill_factor;
+        }
         std::ofstream csv(out->path("compare.csv"));
         csv << "technique,kind,tmqi,tmqi_s,tmqi_n,sat_pixels,ceiling_clip_pixels,corr,codes_used,entropy_bits,"
                "dark_rms_contrast,mean_code,clip_code,captures,readouts,energy_j,energy_to_result_j,latency_s,frames_to_result,"

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <stdexcept>
 
 namespace sehdr::app {
 
@@ -98,6 +99,16 @@ void check_resource_limits(const FullConfig& c)
             "works on the 2-D switch grid; for a single row or column use switches.model = ideal, or "
             "mismatch.enabled = false (the uniform RC solver handles it)",
             a.width, a.height, k, node_w, node_h));
+    // The shared pixel's area figure (summary.json, compare, sweep) needs the paper's pixel to fit
+    // its pitch: refuse the run before it starts rather than fail at its summary.
+    if (c.core.pixel.va_share > 1) {
+        const pixel::AreaInputs ai = area_inputs(c);
+        try {
+            pixel::estimate_area(ai);
+        } catch (const std::invalid_argument& e) {
+            throw config::ConfigError(fmt::format("pixel.va_share = {}: {}", ai.va_share, e.what()));
+        }
+    }
     // The host link must carry a frame per frame period, or frames queue without bound.
     const double frame_bytes = pixels * (c.core.adc.bits <= 8 ? 1.0 : 2.0);
     const double transfer_s = c.host.link_latency_s + frame_bytes / c.host.link_bandwidth_bps;
@@ -118,6 +129,18 @@ void check_resource_limits(const FullConfig& c)
 }
 
 }  // namespace
+
+pixel::AreaInputs area_inputs(const FullConfig& c)
+{
+    pixel::AreaInputs ai;
+    ai.pitch_m = c.scene.radiometry.pitch_m;
+    ai.fill_factor = c.scene.radiometry.fill_factor;
+    ai.m = c.core.pixel.m;
+    ai.buffer_m2 = c.core.pixel.area_buffer_m2;
+    ai.switch_m2 = c.core.pixel.area_switch_m2;
+    ai.va_share = c.core.pixel.va_share;
+    return ai;
+}
 
 void validate_all(const FullConfig& c)
 {

@@ -4,6 +4,7 @@
 #include "config/sim_config.hpp"
 #include "energy/energy_model.hpp"
 #include "noise/noise_config.hpp"
+#include "pixel/pixel_area.hpp"
 #include "rc/rc_config.hpp"
 #include "stimuli/scene_config.hpp"
 #include "tuner/tuner_config.hpp"
@@ -48,6 +49,9 @@ constexpr std::int64_t max_vcd_samples_per_frame = 100000;
 void register_all(config::Registry& reg, FullConfig& cfg);
 // Cross-section checks; throws config::ConfigError naming the key.
 void validate_all(const FullConfig& cfg);
+// Inputs of the pixel-area estimate (pixel.pitch, pixel.fill_factor, pixel.m, pixel.area.*,
+// pixel.va_share), for summary.json, compare and sweep.
+pixel::AreaInputs area_inputs(const FullConfig& cfg);
 // Expands scenario.* into the scene sequence for a width x height array;
 // throws config::ConfigError on a conflict (see ScenarioExtras).
 void apply_scenario_extras(FullConfig& cfg);

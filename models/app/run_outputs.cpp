@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 
 #ifndef SEHDR_SOURCE_DIR
 #define SEHDR_SOURCE_DIR "."
@@ -192,25 +193,28 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
     nlohmann::json probes = nlohmann::json::array();
     for (const auto& p : top.chip.probes()) probes.push_back({{"name", p.name}, {"x", p.x}, {"y", p.y}});
     j["probes"] = probes;
-    if (cfg_.core.pixel.va_share > 1) {
-        // The area the shared Va node buys (docs/models/pixel_architectures.md, "Area"); the
-        // paper's pixel writes no such block, so its summary stays as it was.
-        pixel::AreaInputs ai;
-        ai.pitch_m = cfg_.scene.radiometry.pitch_m;
-        ai.fill_factor = cfg_.scene.radiometry.fill_factor;
-        ai.m = cfg_.core.pixel.m;
-        ai.buffer_m2 = cfg_.core.pixel.area_buffer_m2;
-        ai.switch_m2 = cfg_.core.pixel.area_switch_m2;
-        ai.va_share = cfg_.core.pixel.va_share;
-        const auto a = pixel::estimate_area(ai);
-        j["pixel_area"] = {
-            {"architecture", top.chip.array.architecture().name()},
-            {"va_share", ai.va_share},
-            {"fill_factor_unshared", a.fill_factor_unshared},
-            {"fill_factor_shared", a.fill_factor_shared},
-            {"freed_per_pixel_m2", a.freed_per_pixel_m2},
-            {"per_node_m2", a.per_node_m2},
-            {"nodes", top.chip.array.architecture().node_width() * top.chip.array.architecture().node_height()}};
+    {
+        // The area the pixel architecture gives its large photodiodes (docs/models/pixel_architectures.md,
+        // "Area"), for every k, so that a run of the paper's pixel (k = 1) shows the figure sharing is
+        // measured against.
+        const pixel::AreaInputs ai = area_inputs(cfg_);
+        const auto& arch = top.chip.array.architecture();
+        nlohmann::json pa = {{"architecture", arch.name()}, {"va_share", ai.va_share}};
+        try {
+            const auto a = pixel::estimate_area(ai);
+            pa["fill_factor_unshared"] = a.fill_factor_unshared;
+            pa["fill_factor_shared"] = a.fill_factor_shared;
+            pa["freed_per_pixel_m2"] = a.freed_per_pixel_m2;
+            pa["per_node_m2"] = a.per_node_m2;
+        } catch (const std::invalid_argument& e) {
+            // Only the paper's pixel gets here (validation refuses k > 1 when the pixel does not
+            // fit): its fill factor is the configured one, nothing is freed.
+            pa["fill_factor_unshared"] = ai.fill_factor;
+            pa["fill_factor_shared"] = ai.fill_factor;
+            pa["note"] = e.what();
+        }
+        pa["nodes"] = arch.node_width() * arch.node_height();
+        j["pixel_area"] = pa;
     }
     nlohmann::json seq = nlohmann::json::array();
     for (const double t : t_adj_s_per_frame_) seq.push_back(t);

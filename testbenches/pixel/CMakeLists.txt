@@ -9,3 +9,8 @@ target_include_directories(test_shared_va_system PRIVATE ${CMAKE_SOURCE_DIR}/tes
 
 # The shared-Va pixel with noise, mismatch and finite-RC switches on the array itself.
 sehdr_add_test(test_shared_va_effects SOURCES test_shared_va_effects.cpp LIBS sehdr_app sehdr_noise)
+
+# The shared-Va pixel's dumps and the area figure of every architecture, through the binary.
+sehdr_add_test(test_pixel_area_outputs SOURCES test_pixel_area_outputs.cpp LIBS sehdr_app)
+target_compile_definitions(test_pixel_area_outputs PRIVATE SEHDR_BINARY="$<TARGET_FILE:sehdr>")
+add_dependencies(test_pixel_area_outputs sehdr)
