@@ -6,6 +6,9 @@
 #   scripts/lint.sh --format         format check only (fast; what ctest runs)
 #   scripts/lint.sh --tidy           clang-tidy only
 #   scripts/lint.sh --fix-format     rewrite files in place with clang-format
+#   scripts/lint.sh --tidy --changed [REF]   clang-tidy on the translation units changed since
+#                                    the merge base with REF (default main), plus every unit that
+#                                    includes a changed project header (what the ctest lint:tidy runs)
 #   options: -B DIR (build directory holding compile_commands.json, default build),
 #            -j N (clang-tidy jobs, default 2), then optional files (default: every tracked
 #            .cpp/.hpp for the format check, every project source in the database for tidy).
@@ -19,6 +22,7 @@ mode=all
 build=build
 jobs=2
 files=()
+changed=""
 while [[ $# -gt 0 ]]; do
     case "$1" in
     --format) mode=format ;;
@@ -26,7 +30,10 @@ while [[ $# -gt 0 ]]; do
     --fix-format) mode=fix ;;
     -B) build=$2; shift ;;
     -j) jobs=$2; shift ;;
-    -h | --help) sed -n '2,15p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    --changed)
+        changed=main
+        if [[ $# -gt 1 && $2 != -* ]]; then changed=$2; shift; fi ;;
+    -h | --help) sed -n '2,18p' "${BASH_SOURCE[0]}"; exit 0 ;;
     -*) echo "lint.sh: unknown option $1" >&2; exit 2 ;;
     *) files+=("$1") ;;
     esac
@@ -70,6 +77,56 @@ if [[ $mode == tidy || $mode == all ]]; then
     [[ -f $db ]] || { echo "lint.sh: $db missing: configure with -DCMAKE_EXPORT_COMPILE_COMMANDS=ON" >&2; exit 2; }
     if [[ ${#files[@]} -gt 0 ]]; then
         srcs=("${files[@]}")
+    elif [[ -n $changed ]]; then
+        # Changed sources and headers since the merge base; a header is checked through the
+        # translation units of the database that include it (clang-tidy reads it there).
+        base=$(git merge-base HEAD "$changed" 2>/dev/null) || { echo "lint.sh: no merge base with $changed" >&2; exit 2; }
+        mapfile -t touched < <( { git diff --name-only "$base" -- '*.cpp' '*.hpp' '*.h'; git ls-files --others --exclude-standard -- '*.cpp' '*.hpp' '*.h'; } | sort -u)
+        mapfile -t srcs < <(/usr/bin/python3 - "$db" "$root" "${touched[@]}" <<'PY'
+import json, os, re, sys
+db, root = sys.argv[1], sys.argv[2]
+changed = [c for c in sys.argv[3:] if os.path.exists(os.path.join(root, c))]
+units = []
+for e in json.load(open(db)):
+    f = os.path.normpath(os.path.join(e["directory"], e["file"]))
+    if f.startswith(root + "/") and "/build" not in f[len(root):] and f not in units:
+        units.append(f)
+heads = [c for c in changed if not c.endswith(".cpp")]
+out = set(os.path.join(root, c) for c in changed if c.endswith(".cpp") and os.path.join(root, c) in units)
+if heads:
+    pat = re.compile(r'#\s*include\s*"([^"]+)"')
+    # Transitive closure over the project's own quoted includes (paths relative to models/,
+    # the repository root, the including file's folder or testbenches/common).
+    inc_dirs = [root + "/models", root, root + "/testbenches/common", root + "/testbenches/sc"]
+    cache = {}
+    def includes(f):
+        if f in cache:
+            return cache[f]
+        cache[f] = set()
+        try:
+            text = open(f, encoding="utf-8", errors="replace").read()
+        except OSError:
+            return cache[f]
+        for name in pat.findall(text):
+            for d in [os.path.dirname(f)] + inc_dirs:
+                p = os.path.normpath(os.path.join(d, name))
+                if os.path.exists(p):
+                    cache[f].add(p)
+                    cache[f] |= includes(p)
+                    break
+        return cache[f]
+    targets = set(os.path.join(root, h) for h in heads)
+    for u in units:
+        if includes(u) & targets:
+            out.add(u)
+for f in sorted(out):
+    print(f)
+PY
+)
+        if [[ ${#srcs[@]} -eq 0 ]]; then
+            echo "tidy: no translation unit changed since $(git rev-parse --short "$base")"
+            exit $status
+        fi
     else
         # Project translation units only (not generated sources in the build tree).
         mapfile -t srcs < <(/usr/bin/python3 - "$db" "$root" <<'PY'
