@@ -1,7 +1,6 @@
 // make_stimulus: validation, up-front loading, and the per-frame source.
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include <fmt/format.h>
 

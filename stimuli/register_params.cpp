@@ -1,5 +1,4 @@
 // register_scene_params: every stimulus key, its default, unit and meaning.
-#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include "config/param_registry.hpp"

@@ -1,5 +1,7 @@
 #include "kernels/interval_update.hpp"
 
+#include "kernels/pixel_model.hpp"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>

@@ -1,7 +1,5 @@
 #include "noise/emva_analysis.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -1,8 +1,6 @@
 #include "pixel/pixel_area.hpp"
 
-#include <cmath>
 #include <stdexcept>
-#include <string>
 
 namespace sehdr::pixel {
 

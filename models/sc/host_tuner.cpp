@@ -1,5 +1,7 @@
 #include "sc/host_tuner.hpp"
 
+#include "sc/fpga_register_map.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>

@@ -1,6 +1,9 @@
 #include "sc/sensor_chip.hpp"
 
+#include "kernels/adc_params.hpp"
 #include "pixel/architecture_factory.hpp"
+#include "pixel/pixel_architecture.hpp"
+#include "switches/switch_kind.hpp"
 
 #include <fmt/format.h>
 

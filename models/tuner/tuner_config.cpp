@@ -2,7 +2,6 @@
 
 #include "config/param_registry.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
