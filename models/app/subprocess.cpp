@@ -39,6 +39,19 @@ private:
 
 }  // namespace
 
+ChildSpawnAttr::ChildSpawnAttr()
+{
+    posix_spawnattr_init(&attr_);
+    sigset_t all, none;
+    sigfillset(&all);
+    sigemptyset(&none);
+    posix_spawnattr_setsigdefault(&attr_, &all);
+    posix_spawnattr_setsigmask(&attr_, &none);
+    posix_spawnattr_setflags(&attr_, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+}
+
+ChildSpawnAttr::~ChildSpawnAttr() { posix_spawnattr_destroy(&attr_); }
+
 std::string SpawnResult::describe() const
 {
     if (!started) return fmt::format("could not start: {}", error);
@@ -79,28 +92,17 @@ SpawnResult run_process(const std::vector<std::string>& argv, const SpawnOptions
     }
     if (opt.cwd) posix_spawn_file_actions_addchdir_np(fa.get(), opt.cwd->c_str());
 
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    // The child starts with default signal dispositions and no blocked signals,
-    // whatever handlers the parent installed.
-    sigset_t all, none;
-    sigfillset(&all);
-    sigemptyset(&none);
-    posix_spawnattr_setsigdefault(&attr, &all);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
-
+    const ChildSpawnAttr attr;
     const auto t0 = std::chrono::steady_clock::now();
     pid_t pid = -1;
     int rc = 0;
     {
         InterruptGuard hold;  // an interrupt terminates the child too: register it before any signal is handled
         rc = argv[0].find('/') == std::string::npos
-                 ? posix_spawnp(&pid, args[0], fa.get(), &attr, args.data(), envp.data())
-                 : posix_spawn(&pid, args[0], fa.get(), &attr, args.data(), envp.data());
+                 ? posix_spawnp(&pid, args[0], fa.get(), attr.get(), args.data(), envp.data())
+                 : posix_spawn(&pid, args[0], fa.get(), attr.get(), args.data(), envp.data());
         if (rc == 0) note_child(pid);
     }
-    posix_spawnattr_destroy(&attr);
     if (rc != 0) {
         r.error = fmt::format("{}: {}", argv[0], std::strerror(rc));
         return r;

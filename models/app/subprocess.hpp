@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 #include <optional>
+#include <spawn.h>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,21 @@ struct SpawnResult {
 
     bool ok() const { return started && !timed_out && signal == 0 && exit_code == 0; }
     std::string describe() const;  // "exit code 3", "killed by signal 9 (SIGKILL)", "timed out after 5 s"
+};
+
+// posix_spawn attributes every child of sehdr starts with: default signal
+// dispositions and no blocked signals, whatever handlers and mask the parent
+// has installed (a sweep catches SIGINT; its workers block signals).
+class ChildSpawnAttr {
+public:
+    ChildSpawnAttr();
+    ~ChildSpawnAttr();
+    ChildSpawnAttr(const ChildSpawnAttr&) = delete;
+    ChildSpawnAttr& operator=(const ChildSpawnAttr&) = delete;
+    const posix_spawnattr_t* get() const { return &attr_; }
+
+private:
+    posix_spawnattr_t attr_;
 };
 
 // Starts argv[0] (searched in PATH when it has no '/') with argv, waits for it.
