@@ -94,11 +94,15 @@ ClosedFormResult closed_form_nodes(const ClosedFormInput& in)
         const Ramp common_end = ramp(vbar, mean_a, pc, -kInf, e.va_floor_v);
         const double vsep = common_end.v_end;
         const auto ps = pieces(in.gain, tsep, tend);
+        // With uniform thresholds every buffer sees the same common phase: one
+        // ramp for all (the same arithmetic, so the same bits, as per pixel).
+        const bool uniform = in.vth_v.empty();
+        const Ramp c_uniform = uniform ? ramp(vbar, mean_a, pc, e.v_mid_v, e.va_floor_v) : Ramp{};
         double sum = 0;
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) {
                 const double th = vth(y, x);
-                const Ramp c = ramp(vbar, mean_a, pc, th, e.va_floor_v);
+                const Ramp c = uniform ? c_uniform : ramp(vbar, mean_a, pc, th, e.va_floor_v);
                 const Ramp s = ramp(vsep, in.i_px_a(y, x) * k, ps, th, e.va_floor_v);
                 r.tint_s(y, x) += c.on_s + s.on_s;
                 r.q_s(y, x) += c.q_s + s.q_s;
