@@ -14,12 +14,14 @@
 #include <exception>
 #include <fcntl.h>
 #include <filesystem>
+#include <iostream>
 #include <malloc.h>
 #include <poll.h>
 #include <spawn.h>
 #include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
+#include <tbb/cache_aligned_allocator.h>
 #include <unistd.h>
 
 extern char** environ;
@@ -32,6 +34,8 @@ namespace {
 constexpr int kServerFd = 3;
 // Both ends are first moved above the standard streams and the server's fd.
 constexpr int kFirstFreeFd = 10;
+// Set with LD_BIND_NOW when the sweep's environment had no LD_BIND_NOW of its own.
+constexpr const char* kBindNowMarker = "SEHDR_FORK_SERVER_BIND_NOW";
 
 bool write_full(int fd, const void* data, std::size_t n)
 {
@@ -147,9 +151,15 @@ int open_out(const std::string& path) { return ::open(path.c_str(), O_WRONLY | O
     } catch (...) {
         std::fprintf(stderr, "sehdr: error: unknown exception\n");
     }
-    // As when sc_main returns in a fresh process: exit handlers, static
-    // destructors and the flush of the standard streams.
-    std::exit(rc);
+    // The command has committed its outputs (or reported its failure) before
+    // returning, and nothing of a point's result is left to exit handlers or
+    // static destructors: flush the standard streams and end at once, leaving
+    // the memory to the kernel instead of tearing down SystemC, TBB and the
+    // planes object by object (several ms a point).
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(nullptr);
+    _exit(rc);
 }
 
 // Page faults are most of a short run's cost outside its simulation (a run
@@ -181,7 +191,20 @@ int serve_forks(const CliMain& cli_main)
     // report how they ended, and stops when the sweep closes its socket.
     std::signal(SIGINT, SIG_IGN);
     std::signal(SIGHUP, SIG_IGN);
+    // Started with LD_BIND_NOW (ForkLauncher::start): every symbol is bound
+    // here, once, not looked up again by each child on its first calls.  The
+    // children get the environment the sweep has.
+    if (std::getenv(kBindNowMarker)) {
+        ::unsetenv("LD_BIND_NOW");
+        ::unsetenv(kBindNowMarker);
+    }
     prepare_children_heap();
+    // TBB loads and initialises its scalable allocator on first use: once here
+    // (no thread is started by it), not in every child.
+    {
+        tbb::cache_aligned_allocator<char> a;
+        a.deallocate(a.allocate(64), 64);
+    }
     std::vector<std::string> fields;
     while (read_fields(kServerFd, fields)) {
         if (fields.size() <= kHeaderFields) return 2;
@@ -225,22 +248,19 @@ bool ForkLauncher::start()
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, theirs, kServerFd);
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    sigset_t all, none;
-    sigfillset(&all);
-    sigemptyset(&none);
-    posix_spawnattr_setsigdefault(&attr, &all);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+    const ChildSpawnAttr attr;
+    std::vector<char*> env;
+    for (char** e = environ; *e; ++e) env.push_back(*e);
+    std::string bind_now = "LD_BIND_NOW=1", marker = std::string(kBindNowMarker) + "=1";
+    if (!std::getenv("LD_BIND_NOW")) env.insert(env.end(), {bind_now.data(), marker.data()});
+    env.push_back(nullptr);
     pid_t pid = -1;
     int rc = 0;
     {
         InterruptGuard hold;  // an interrupt kills the server too
-        rc = posix_spawn(&pid, args[0], &fa, &attr, args.data(), environ);
+        rc = posix_spawn(&pid, args[0], &fa, attr.get(), args.data(), env.data());
         if (rc == 0) note_child(pid);
     }
-    posix_spawnattr_destroy(&attr);
     posix_spawn_file_actions_destroy(&fa);
     ::close(theirs);
     if (rc != 0) {
