@@ -175,9 +175,22 @@ void prepare_children_heap()
     mallopt(M_TRIM_THRESHOLD, int(reserve));
     mallopt(M_TOP_PAD, int(reserve));
     void* grow = malloc(std::size_t(1) << 20);  // extends the heap by this and the top pad
-    const auto huge = std::uintptr_t(2) << 20;
-    const auto start = (reinterpret_cast<std::uintptr_t>(grow) + huge - 1) & ~(huge - 1);
+    const auto at = reinterpret_cast<std::uintptr_t>(grow);
     free(grow);  // untouched beyond its first page: nothing for fork to copy
+    // The huge pages start at a 2 MB boundary; below it, a pool for the
+    // server's own small allocations and a filler.  The filler, kept and never
+    // touched, makes the children's large allocations start at the boundary;
+    // the pool, freed behind the filler, keeps the server's requests out of
+    // the huge region (one 4 kB page touched there would make its whole 2 MB
+    // fault 4 kB at a time in every child: ~400 faults a point).
+    constexpr std::uintptr_t huge = std::uintptr_t(2) << 20;
+    constexpr std::size_t pool = std::size_t(256) << 10;
+    const auto start = (at + pool + 4096 + huge - 1) & ~(huge - 1);
+    void* pool_chunk = malloc(pool);
+    const auto pool_end = reinterpret_cast<std::uintptr_t>(pool_chunk) + pool;
+    static void* const filler = start > pool_end + 64 ? malloc(start - pool_end - 32) : nullptr;
+    (void)filler;  // kept for the server's lifetime
+    free(pool_chunk);
     const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
     if (end > start) madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
 }
