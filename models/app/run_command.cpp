@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <iostream>
 
 namespace sehdr::app {
@@ -80,6 +81,19 @@ void use_startup_cache(const std::filesystem::path& dir)
         return m;
     });
 }
+
+namespace {
+
+// CPU seconds this process has used so far (every thread): with the wall clock
+// of a shared machine, the figure the other loads distort least.
+double process_cpu_s()
+{
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+}  // namespace
 
 int run_simulation(const RunArgs& args)
 {
@@ -151,13 +165,20 @@ int run_simulation(const RunArgs& args)
         };
         const double limit_s = (frames + 2) * 4.2 + 1.0;  // frame period is at most 4.2 s
         const auto t_elaborated = std::chrono::steady_clock::now();
+        const double cpu_elaborated = process_cpu_s();
         sc_core::sc_start(sc_core::sc_time(limit_s, sc_core::SC_SEC));
         const auto t_simulated = std::chrono::steady_clock::now();
+        const double cpu_simulated = process_cpu_s();
         const auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
         outputs.phase_wall_s = {{"configure_s", secs(wall0, t_configured)},
                                 {"scene_s", secs(t_configured, t_scene)},
                                 {"elaborate_s", secs(t_scene, t_elaborated)},
-                                {"simulate_s", secs(t_elaborated, t_simulated)}};
+                                {"simulate_s", secs(t_elaborated, t_simulated)},
+                                // CPU of the process before its simulation started (a fresh process:
+                                // loader and static initialisers included; a forked sweep point: since
+                                // the fork), and of the simulation.
+                                {"startup_cpu_s", cpu_elaborated},
+                                {"simulate_cpu_s", cpu_simulated - cpu_elaborated}};
         const double sim_s = sc_core::sc_time_stamp().to_seconds();
         if (tf) sc_core::sc_close_vcd_trace_file(tf);
         if (done < frames)

@@ -38,7 +38,8 @@ public:
     static const char* csv_header();
 
     // Wall-clock seconds of the run's phases (configure, scene, elaborate,
-    // simulate), added to summary.json "timing" by finish(): where a short run's time goes.
+    // simulate) and CPU seconds (start-up, simulation), added to summary.json
+    // "timing" by finish(): where a short run's time goes.
     std::vector<std::pair<std::string, double>> phase_wall_s;
 
 private:

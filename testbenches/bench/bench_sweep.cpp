@@ -39,8 +39,10 @@ nlohmann::json timing(const fs::path& run_out)
     return nlohmann::json::parse(in).at("timing");
 }
 
-// Start-up = loader, static initialisers and CLI (`sehdr params`, a process that
-// does nothing else) + configuration + scene + elaboration of the default scenario.
+// Start-up of a fresh process = loader, static initialisers and CLI (`sehdr
+// params`, a process that does nothing else) + configuration + scene +
+// elaboration of the default scenario, no start-up cache (wall clock), and the
+// same as CPU time (the run's own `startup_cpu_s`, which includes its loader).
 void BM_startup_default_qvga(benchmark::State& st)
 {
     const auto out = fs::temp_directory_path() / "sehdr-bench-startup";
@@ -49,7 +51,7 @@ void BM_startup_default_qvga(benchmark::State& st)
                                         SEHDR_BINARY, out.string());
     const std::string params = fmt::format("'{}' params > /dev/null", SEHDR_BINARY);
     double run_cpu = 0, params_cpu = 0;
-    double loader = 0, configure = 0, scene = 0, elaborate = 0, simulate = 0, total = 0;
+    double loader = 0, configure = 0, scene = 0, elaborate = 0, simulate = 0, total = 0, startup_cpu = 0;
     int n = 0;
     for (auto _ : st) {
         fs::remove_all(out);
@@ -70,6 +72,7 @@ void BM_startup_default_qvga(benchmark::State& st)
         scene += t.at("scene_s").get<double>();
         elaborate += t.at("elaborate_s").get<double>();
         simulate += t.at("simulate_s").get<double>();
+        startup_cpu += t.at("startup_cpu_s").get<double>();
         ++n;
     }
     if (n == 0) return;
@@ -81,7 +84,8 @@ void BM_startup_default_qvga(benchmark::State& st)
     st.counters["scene_ms"] = 1e3 * scene / n;
     st.counters["elaborate_ms"] = 1e3 * elaborate / n;
     st.counters["simulate_ms"] = 1e3 * simulate / n;
-    st.counters["startup_ms"] = 1e3 * (loader + configure + scene + elaborate) / n;                  // target < 30
+    st.counters["startup_ms"] = 1e3 * (loader + configure + scene + elaborate) / n;  // target < 30
+    st.counters["startup_cpu_ms"] = 1e3 * startup_cpu / n;
     st.counters["rest_ms"] = 1e3 * (total - loader - configure - scene - elaborate - simulate) / n;  // outputs, exit
     fs::remove_all(out);
 }
@@ -96,24 +100,41 @@ void BM_sweep_efficiency_100x10(benchmark::State& st)
     // 100 points of the default QVGA scenario, 10 frames each (noise off: the seeds
     // only make the points distinct).
     std::ofstream(dir / "spec.yaml") << "set: {run.frames: 10}\ngrid: {noise.seed: {from: 1, to: 100, step: 1}}\n";
-    double eff = 0, per_point = 0;
+    double eff = 0, per_point = 0, cpu_per_point = 0, cpu_eff = 0, startup_cpu = 0, sim_cpu = 0;
     for (auto _ : st) {
         fs::remove_all(dir / "out");
+        const double c0 = children_cpu_s();  // the sweep, its fork servers and every point
         const double w = wall_of(fmt::format("'{}' sweep --quiet --no-plots --jobs {} --spec '{}' --out '{}'",
                                              SEHDR_BINARY, jobs, (dir / "spec.yaml").string(), (dir / "out").string()));
         if (w < 0) {
             st.SkipWithError("sehdr sweep failed");
             break;
         }
-        double sim = 0;
-        for (const auto& e : fs::directory_iterator(dir / "out" / "points"))
-            sim += timing(e.path() / "out").at("simulate_s").get<double>();
+        const double cpu = children_cpu_s() - c0;
+        double sim = 0, sim_c = 0, start_c = 0;
+        for (const auto& e : fs::directory_iterator(dir / "out" / "points")) {
+            const auto t = timing(e.path() / "out");
+            sim += t.at("simulate_s").get<double>();
+            sim_c += t.at("simulate_cpu_s").get<double>();
+            start_c += t.at("startup_cpu_s").get<double>();
+        }
         eff = sim / (jobs * w);
         per_point = w * jobs / 100.0;
+        cpu_per_point = cpu / 100.0;
+        cpu_eff = sim_c / cpu;
+        startup_cpu = start_c / 100.0;
+        sim_cpu = sim_c / 100.0;
     }
-    st.counters["efficiency"] = eff;  // target >= 0.8
+    st.counters["efficiency"] = eff;  // target >= 0.8 (wall clock: distorted by other loads)
     st.counters["jobs"] = jobs;
     st.counters["process_s_per_point"] = per_point;
+    // CPU figures: all the sweep's CPU (parent, fork servers, points) per point,
+    // the share of it that is simulation, and a forked point's CPU before its
+    // simulation starts (since the fork).
+    st.counters["cpu_ms_per_point"] = 1e3 * cpu_per_point;
+    st.counters["cpu_efficiency"] = cpu_eff;
+    st.counters["forked_startup_cpu_ms"] = 1e3 * startup_cpu;
+    st.counters["simulate_cpu_ms"] = 1e3 * sim_cpu;
     fs::remove_all(dir);
 }
 BENCHMARK(BM_sweep_efficiency_100x10)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
