@@ -189,6 +189,65 @@ TEST_CASE("Ctrl-C: SIGINT stops the workers keeps finished points and a rerun re
     fs::remove_all(d);
 }
 
+namespace {
+
+// The process whose stderr is `file` (a sweep point writes its own stderr.txt),
+// or -1.
+pid_t process_writing_stderr_to(const fs::path& file)
+{
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator("/proc", ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+        const auto target = fs::read_symlink(e.path() / "fd" / "2", ec);
+        if (!ec && target == file) return pid_t(std::stol(name));
+    }
+    return -1;
+}
+
+}  // namespace
+
+TEST_CASE("crash: a point killed by a signal is a failed row naming the signal - the others still run (forked and "
+          "fresh processes)")
+{
+    for (const std::string mode : {"", "--fresh-processes"}) {
+        INFO("mode: " << (mode.empty() ? "forked (default)" : mode));
+        const auto d = scratch("crash");
+        // Point 0001 would run for minutes: it is killed with SIGSEGV once it runs.
+        write_text(d / "spec.yaml", "set: {array.width: 40, array.height: 30, tuner.policy: fixed}\n"
+                                    "grid: {run.frames: [2, 1000000, 2]}\ntimeout: 120\n");
+        std::vector<std::string> args = {
+            SEHDR_BINARY, "sweep",      "--spec", (d / "spec.yaml").string(), "--out", (d / "out").string(), "--jobs",
+            "1",          "--no-plots", "--quiet"};
+        if (!mode.empty()) args.push_back(mode);
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        pid_t sweep = -1;
+        REQUIRE(posix_spawn(&sweep, argv[0], nullptr, nullptr, argv.data(), environ) == 0);
+        const fs::path err = d / "out/points/0001/stderr.txt";
+        pid_t point = -1;
+        const auto t0 = std::chrono::steady_clock::now();
+        while (point < 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+            if (fs::exists(err)) point = process_writing_stderr_to(fs::canonical(err));
+        }
+        CHECK(point > 0);
+        if (point > 0) kill(point, SIGSEGV);
+        int st = 0;
+        waitpid(sweep, &st, 0);
+        REQUIRE(WIFEXITED(st));
+        CHECK(WEXITSTATUS(st) == 3);
+        const auto rows = read_csv((d / "out" / "sweep.csv").string());
+        REQUIRE(rows.size() == 3);
+        CHECK(rows[0].at("status") == "ok");
+        CHECK(rows[1].at("status") == "failed");
+        CHECK_THAT(rows[1].at("error"), Catch::Contains("crashed") && Catch::Contains("SIGSEGV"));
+        CHECK(rows[2].at("status") == "ok");
+        fs::remove_all(d);
+    }
+}
+
 TEST_CASE("GNU parallel engine gives the local engine sweep.csv (except wall_s)")
 {
     const auto d = scratch("parallel");
