@@ -162,13 +162,7 @@ int open_out(const std::string& path) { return ::open(path.c_str(), O_WRONLY | O
     _exit(rc);
 }
 
-// Page faults are most of a short run's cost outside its simulation (a run
-// touches ~20 MB of fresh planes, 4 kB a fault).  The children's large
-// allocations are steered to one heap region advised for transparent huge
-// pages (2 MB a fault), reserved here but left untouched, so that fork copies
-// nothing of it: the children's heap grows into it (no mmap per plane, no trim
-// back to the kernel).  Where the kernel gives no huge pages it is the usual heap.
-void prepare_children_heap()
+void prepare_children_heap_impl()
 {
     constexpr std::size_t reserve = std::size_t(256) << 20;  // address space, not memory
     mallopt(M_MMAP_THRESHOLD, int(reserve / 4));
@@ -197,6 +191,14 @@ void prepare_children_heap()
 
 }  // namespace
 
+// Page faults are most of a short run's cost outside its simulation (a run
+// touches ~20 MB of fresh planes, 4 kB a fault).  The children's large
+// allocations are steered to one heap region advised for transparent huge
+// pages (2 MB a fault), reserved here but left untouched, so that fork copies
+// nothing of it: the children's heap grows into it (no mmap per plane, no trim
+// back to the kernel).  Where the kernel gives no huge pages it is the usual heap.
+void prepare_heap_for_planes() { prepare_children_heap_impl(); }
+
 int serve_forks(const CliMain& cli_main)
 {
     // A Ctrl-C on the terminal reaches the whole process group: the children
@@ -211,7 +213,7 @@ int serve_forks(const CliMain& cli_main)
         ::unsetenv("LD_BIND_NOW");
         ::unsetenv(kBindNowMarker);
     }
-    prepare_children_heap();
+    prepare_heap_for_planes();
     // TBB loads and initialises its scalable allocator on first use: once here
     // (no thread is started by it), not in every child.
     {

@@ -31,6 +31,11 @@ using CliMain = std::function<int(int argc, char** argv)>;
 // file on fd 0.  Returns the server's exit code.  In a child it never returns.
 int serve_forks(const CliMain& cli_main);
 
+// Steers the process's large allocations (the planes) into one heap region
+// advised for transparent huge pages: far fewer page faults for a short run.
+// Call once, before anything large is allocated.
+void prepare_heap_for_planes();
+
 // The hidden argument that turns `sehdr` into a fork server.
 inline constexpr const char* kForkServerArg = "--fork-server";
 

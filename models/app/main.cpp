@@ -193,5 +193,7 @@ int sc_main(int argc, char* argv[])
     sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
     sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     if (argc == 2 && std::string(argv[1]) == sehdr::app::kForkServerArg) return sehdr::app::serve_forks(cli_main);
+    if (argc > 1 && std::string(argv[1]) == "run")
+        sehdr::app::prepare_heap_for_planes();  // as a forked sweep point has it
     return cli_main(argc, argv);
 }
