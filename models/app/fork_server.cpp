@@ -186,7 +186,10 @@ void prepare_children_heap_impl()
     (void)filler;  // kept for the server's lifetime
     free(pool_chunk);
     const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
-    if (end > start) madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
+    // Only where these allocations really came from the brk heap just extended
+    // (not, say, from a sanitizer's allocator elsewhere in the address space).
+    if (end > start && end - start <= reserve + 2 * huge)
+        madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
 }
 
 }  // namespace
