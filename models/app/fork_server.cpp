@@ -14,12 +14,14 @@
 #include <exception>
 #include <fcntl.h>
 #include <filesystem>
+#include <iostream>
 #include <malloc.h>
 #include <poll.h>
 #include <spawn.h>
 #include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
+#include <tbb/cache_aligned_allocator.h>
 #include <unistd.h>
 
 extern char** environ;
@@ -32,6 +34,8 @@ namespace {
 constexpr int kServerFd = 3;
 // Both ends are first moved above the standard streams and the server's fd.
 constexpr int kFirstFreeFd = 10;
+// Set with LD_BIND_NOW when the sweep's environment had no LD_BIND_NOW of its own.
+constexpr const char* kBindNowMarker = "SEHDR_FORK_SERVER_BIND_NOW";
 
 bool write_full(int fd, const void* data, std::size_t n)
 {
@@ -147,10 +151,48 @@ int open_out(const std::string& path) { return ::open(path.c_str(), O_WRONLY | O
     } catch (...) {
         std::fprintf(stderr, "sehdr: error: unknown exception\n");
     }
-    // As when sc_main returns in a fresh process: exit handlers, static
-    // destructors and the flush of the standard streams.
-    std::exit(rc);
+    // The command has committed its outputs (or reported its failure) before
+    // returning, and nothing of a point's result is left to exit handlers or
+    // static destructors: flush the standard streams and end at once, leaving
+    // the memory to the kernel instead of tearing down SystemC, TBB and the
+    // planes object by object (several ms a point).
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(nullptr);
+    _exit(rc);
 }
+
+void prepare_children_heap_impl()
+{
+    constexpr std::size_t reserve = std::size_t(256) << 20;  // address space, not memory
+    mallopt(M_MMAP_THRESHOLD, int(reserve / 4));
+    mallopt(M_TRIM_THRESHOLD, int(reserve));
+    mallopt(M_TOP_PAD, int(reserve));
+    void* grow = malloc(std::size_t(1) << 20);  // extends the heap by this and the top pad
+    const auto at = reinterpret_cast<std::uintptr_t>(grow);
+    free(grow);  // untouched beyond its first page: nothing for fork to copy
+    // The huge pages start at a 2 MB boundary; below it, a pool for the
+    // server's own small allocations and a filler.  The filler, kept and never
+    // touched, makes the children's large allocations start at the boundary;
+    // the pool, freed behind the filler, keeps the server's requests out of
+    // the huge region (one 4 kB page touched there would make its whole 2 MB
+    // fault 4 kB at a time in every child: ~400 faults a point).
+    constexpr std::uintptr_t huge = std::uintptr_t(2) << 20;
+    constexpr std::size_t pool = std::size_t(256) << 10;
+    const auto start = (at + pool + 4096 + huge - 1) & ~(huge - 1);
+    void* pool_chunk = malloc(pool);
+    const auto pool_end = reinterpret_cast<std::uintptr_t>(pool_chunk) + pool;
+    static void* const filler = start > pool_end + 64 ? malloc(start - pool_end - 32) : nullptr;
+    (void)filler;  // kept for the server's lifetime
+    free(pool_chunk);
+    const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
+    // Only where these allocations really came from the brk heap just extended
+    // (not, say, from a sanitizer's allocator elsewhere in the address space).
+    if (end > start && end - start <= reserve + 2 * huge)
+        madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
+}
+
+}  // namespace
 
 // Page faults are most of a short run's cost outside its simulation (a run
 // touches ~20 MB of fresh planes, 4 kB a fault).  The children's large
@@ -158,21 +200,7 @@ int open_out(const std::string& path) { return ::open(path.c_str(), O_WRONLY | O
 // pages (2 MB a fault), reserved here but left untouched, so that fork copies
 // nothing of it: the children's heap grows into it (no mmap per plane, no trim
 // back to the kernel).  Where the kernel gives no huge pages it is the usual heap.
-void prepare_children_heap()
-{
-    constexpr std::size_t reserve = std::size_t(256) << 20;  // address space, not memory
-    mallopt(M_MMAP_THRESHOLD, int(reserve / 4));
-    mallopt(M_TRIM_THRESHOLD, int(reserve));
-    mallopt(M_TOP_PAD, int(reserve));
-    void* grow = malloc(std::size_t(1) << 20);  // extends the heap by this and the top pad
-    const auto huge = std::uintptr_t(2) << 20;
-    const auto start = (reinterpret_cast<std::uintptr_t>(grow) + huge - 1) & ~(huge - 1);
-    free(grow);  // untouched beyond its first page: nothing for fork to copy
-    const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
-    if (end > start) madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
-}
-
-}  // namespace
+void prepare_heap_for_planes() { prepare_children_heap_impl(); }
 
 int serve_forks(const CliMain& cli_main)
 {
@@ -181,7 +209,20 @@ int serve_forks(const CliMain& cli_main)
     // report how they ended, and stops when the sweep closes its socket.
     std::signal(SIGINT, SIG_IGN);
     std::signal(SIGHUP, SIG_IGN);
-    prepare_children_heap();
+    // Started with LD_BIND_NOW (ForkLauncher::start): every symbol is bound
+    // here, once, not looked up again by each child on its first calls.  The
+    // children get the environment the sweep has.
+    if (std::getenv(kBindNowMarker)) {
+        ::unsetenv("LD_BIND_NOW");
+        ::unsetenv(kBindNowMarker);
+    }
+    prepare_heap_for_planes();
+    // TBB loads and initialises its scalable allocator on first use: once here
+    // (no thread is started by it), not in every child.
+    {
+        tbb::cache_aligned_allocator<char> a;
+        a.deallocate(a.allocate(64), 64);
+    }
     std::vector<std::string> fields;
     while (read_fields(kServerFd, fields)) {
         if (fields.size() <= kHeaderFields) return 2;
@@ -225,22 +266,19 @@ bool ForkLauncher::start()
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, theirs, kServerFd);
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    sigset_t all, none;
-    sigfillset(&all);
-    sigemptyset(&none);
-    posix_spawnattr_setsigdefault(&attr, &all);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+    const ChildSpawnAttr attr;
+    std::vector<char*> env;
+    for (char** e = environ; *e; ++e) env.push_back(*e);
+    std::string bind_now = "LD_BIND_NOW=1", marker = std::string(kBindNowMarker) + "=1";
+    if (!std::getenv("LD_BIND_NOW")) env.insert(env.end(), {bind_now.data(), marker.data()});
+    env.push_back(nullptr);
     pid_t pid = -1;
     int rc = 0;
     {
         InterruptGuard hold;  // an interrupt kills the server too
-        rc = posix_spawn(&pid, args[0], &fa, &attr, args.data(), environ);
+        rc = posix_spawn(&pid, args[0], &fa, attr.get(), args.data(), env.data());
         if (rc == 0) note_child(pid);
     }
-    posix_spawnattr_destroy(&attr);
     posix_spawn_file_actions_destroy(&fa);
     ::close(theirs);
     if (rc != 0) {
