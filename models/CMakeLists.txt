@@ -35,7 +35,7 @@ add_library(sehdr_switches STATIC
   switches/switch_factory.cpp
 )
 target_include_directories(sehdr_switches PUBLIC ${CMAKE_SOURCE_DIR}/models)
-target_link_libraries(sehdr_switches PUBLIC sehdr_rc opencv_core)
+target_link_libraries(sehdr_switches PUBLIC sehdr_rc sehdr_kernels opencv_core)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/sc/fpga_registers.cmake)
 

@@ -246,6 +246,28 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
     j["kernel_passes"] = top.chip.array.passes_run();
     j["gl_en_pulses"] = top.chip.switches.pulses();
     j["register_writes"] = top.host.register_writes();
+    if (const auto* os = top.chip.switches.model().open_stats()) {
+        // switches.r_off finite (docs/models/switch_off_leakage.md): the solver's bounds of the last
+        // integration; |ΔVpx| <= I_px * q_error / C_px per pixel (q_error of its node).
+        double vpx_bound = 0;
+        const auto& arch = top.chip.array.architecture();
+        if (!os->q_error_s.empty()) {
+            const cv::Mat_<double> qe = arch.to_pixels(os->q_error_s);
+            const cv::Mat_<double>& ip = top.chip.array.pixel_current();
+            if (qe.size == ip.size) cv::minMaxLoc(ip.mul(qe) / cfg_.core.pixel.c_px_f, nullptr, &vpx_bound);
+        }
+        nlohmann::json last = nlohmann::json::object();
+        last["substeps"] = os->substeps;
+        last["va_bound_v"] = os->va_bound_v;
+        last["max_q_error_s"] = os->max_q_error_s;
+        last["max_vpx_bound_v"] = vpx_bound;
+        last["clipped_charge_c"] = os->clipped_charge_c;
+        nlohmann::json ol = nlohmann::json::object();
+        ol["r_off_ohm"] = os->r_off_ohm;
+        ol["temperature_k"] = cfg_.noise.noise.temperature_k;
+        ol["last_integration"] = last;
+        j["off_leakage"] = ol;
+    }
     // Wall-clock figures vary run to run; everything else in the outputs is reproducible.
     j["timing"] = {{"wall_s", wall_s},
                    {"frames_per_wall_s", double(t_adj_s_per_frame_.size()) / wall_s},

@@ -94,8 +94,8 @@ sehdr_system::sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg, co
         // Finite switches, their mismatch and charge injection (docs/models/switch_network_rc.md).
         // Everything on the Va nodes lives on the pixel architecture's node grid.
         switches::NodeGrid grid{node_w, node_h, cfg.core.pixel.c_a_f, c_a_plane, cfg.core.pixel.va_floor_v};
-        chip.switches.set_model(
-            switches::make_switch_model(cfg.core.switches.model, grid, cfg.rc, cfg.core.effects.mismatch_enabled));
+        chip.switches.set_model(switches::make_switch_model(
+            cfg.core.switches.model, grid, cfg.rc, cfg.core.effects.mismatch_enabled, cfg.noise.noise.temperature_k));
         const auto& ci = cfg.rc.charge_injection;
         if (ci.enabled) {
             const rc::ChargeInjectionParams p{ci.q_per_switch_c, ci.sigma_c, ci.seed};

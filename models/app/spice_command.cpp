@@ -9,6 +9,7 @@
 #include "app/spice_runner.hpp"
 #include "app/subprocess.hpp"
 #include "rc/mismatch_redistributor.hpp"
+#include "rc/rc_config.hpp"
 #include "stimuli/stimulus.hpp"
 
 #include <fmt/format.h>
@@ -442,6 +443,9 @@ int run_spice_command(const SpiceArgs& args)
         sw.gl_en = m.gl;
         sw.t_stop_s = m.t_stop_s;
         sw.frame_ends_s = m.frame_ends_s;
+        // switches.r_off at noise.temperature: the same open-switch resistance as the model's.
+        const double r_off = rc::effective_r_off_ohm(wcfg.rc.off, wcfg.noise.noise.temperature_k);
+        if (std::isfinite(r_off)) sw.r_off_ohm = r_off;
         const double pulse_s =
             wcfg.core.sequencer.t_adj_s == 0 ? wcfg.core.sequencer.t_max_s : wcfg.core.switches.pulse_width_s;
         double c_a_max = 0;
@@ -692,7 +696,10 @@ int run_spice_command(const SpiceArgs& args)
         j["model_cpu_s"] = m.cpu_s;
         j["ngspice_output_points"] = raw.points();
         j["switches"] = sw_json;
-        j["r_off"] = "none (open switches do not conduct)";
+        if (sw.r_off_ohm)
+            j["r_off"] = {{"r_off_ohm", *sw.r_off_ohm}, {"temperature_k", wcfg.noise.noise.temperature_k}};
+        else
+            j["r_off"] = "none (open switches do not conduct)";
         j["numerics"] = {{"method", "gear, order 2"},
                          {"reltol", num.reltol},
                          {"abstol_a", num.abstol_a},

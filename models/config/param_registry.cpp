@@ -1,5 +1,7 @@
 #include "config/param_registry.hpp"
 
+#include <cctype>
+
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
@@ -124,6 +126,11 @@ Param& Param::open_above()
     hi_open_ = true;
     return *this;
 }
+Param& Param::allow_infinite()
+{
+    allow_inf_ = true;
+    return *this;
+}
 
 std::string Param::value_text() const { return show_ ? show_() : std::string{}; }
 
@@ -208,7 +215,12 @@ Param& Registry::add_real(const std::string& key, double* target, double def)
     *target = def;
     p->default_ = show_real(def);
     p->parse_ = [raw, target](const std::string& text, const std::string& origin) {
-        const double v = parse_real(raw->key(), text, origin, raw->unit_text());
+        std::string t = trim(text);
+        for (auto& ch : t) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+        const bool inf = raw->allow_inf_ && (t == "inf" || t == "+inf" || t == ".inf" || t == "+.inf" ||
+                                             t == "infinity" || t == "+infinity");
+        const double v =
+            inf ? std::numeric_limits<double>::infinity() : parse_real(raw->key(), text, origin, raw->unit_text());
         raw->check_range(v, trim(text), origin);
         *target = v;
     };
@@ -560,7 +572,14 @@ nlohmann::json Registry::to_json() const
         }
         const std::string v = p->value_text();
         switch (p->kind()) {
-        case Param::Kind::real: (*cur)[rest] = std::strtod(v.c_str(), nullptr); break;
+        case Param::Kind::real: {
+            const double d = std::strtod(v.c_str(), nullptr);
+            if (std::isfinite(d))
+                (*cur)[rest] = d;
+            else
+                (*cur)[rest] = v;  // JSON has no infinity: "inf" (switches.r_off)
+            break;
+        }
         case Param::Kind::integer:
             if (!v.empty() && v[0] != '-')
                 (*cur)[rest] = std::strtoull(v.c_str(), nullptr, 10);  // seeds use the full 64 bits

@@ -45,6 +45,8 @@ public:
     Param& range(double lo, double hi);
     Param& open_below();  // value must be > lo, not >= lo
     Param& open_above();  // value must be < hi
+    // Real keys only: also accept +infinity ("inf", ".inf", "infinity").
+    Param& allow_infinite();
     // Called after every successful set (a rule between keys, e.g. a default
     // that follows other keys until the key itself is given).
     Param& on_set(std::function<void()> f);
@@ -72,6 +74,7 @@ private:
     double lo_ = -std::numeric_limits<double>::infinity();
     double hi_ = std::numeric_limits<double>::infinity();
     bool lo_open_ = false, hi_open_ = false;
+    bool allow_inf_ = false;
     std::vector<std::string> choices_;
     bool set_ = false;
     std::function<void(const std::string&, const std::string&)> parse_;

@@ -9,6 +9,7 @@ add_library(sehdr_rc STATIC
   step_response.cpp
   redistribution_testbench.cpp
   rc_config.cpp
+  off_leakage.cpp
 )
 target_include_directories(sehdr_rc PUBLIC ${CMAKE_SOURCE_DIR}/models)
-target_link_libraries(sehdr_rc PUBLIC opencv_core sehdr_config PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(sehdr_rc PUBLIC opencv_core sehdr_config PRIVATE fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)

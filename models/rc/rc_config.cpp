@@ -1,5 +1,7 @@
 #include "rc/rc_config.hpp"
 
+#include "rc/off_leakage.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -71,6 +73,40 @@ void register_rc_params(config::Registry& reg, RcConfig& cfg)
                   "switch (rc model, applied when mismatch.enabled)")
         .range(0.0, 0.5);
     reg.add_seed("mismatch.rc_seed", &cfg.mismatch.seed, 12).describe("Seed of the C_a and R_on mismatch planes");
+
+    reg.add_real("switches.r_off", &cfg.off.r_off_ohm, std::numeric_limits<double>::infinity())
+        .unit("Ohm")
+        .describe("Off-resistance of each open GL_EN switch at switches.r_off_reference_temperature "
+                  "(both switch models): between pulses the Va nodes stay tied to their neighbours "
+                  "through it (inf = an ideal open switch: no leakage). At the die "
+                  "temperature noise.temperature it is divided by 2^((T - T_ref)/T_double). "
+                  "A minimum-size 0.18 um switch leaks about 1 pA at 1 V, i.e. ~1e12 Ohm "
+                  "(docs/models/switch_off_leakage.md)")
+        .range(0.0, std::numeric_limits<double>::infinity())
+        .open_below()
+        .allow_infinite();
+    reg.add_real("switches.r_off_reference_temperature", &cfg.off.reference_k, 300.0)
+        .unit("K")
+        .describe("Temperature at which switches.r_off holds")
+        .range(0.0, 1000.0)
+        .open_below();
+    reg.add_real("switches.r_off_doubling_temperature", &cfg.off.doubling_k, 10.0)
+        .unit("K")
+        .describe("Temperature rise that doubles the open-switch leakage (halves R_off); 10 K is the "
+                  "usual figure for subthreshold plus junction leakage near room temperature")
+        .range(0.0, 100.0)
+        .open_below();
+    reg.add_real("switches.r_off_step", &cfg.off.step_rel, 0.05)
+        .unit("1")
+        .describe("Largest sub-step of the between-pulse leakage solver, as a fraction of the fastest "
+                  "node's leakage time C_a*R_off/4; its error bound is computed and reported")
+        .range(0.0, 0.25)
+        .open_below();
+}
+
+double effective_r_off_ohm(const OffLeakageConfig& off, double die_temperature_k)
+{
+    return r_off_at(off.r_off_ohm, die_temperature_k, off.reference_k, off.doubling_k);
 }
 
 void validate_rc(const RcConfig& cfg, double c_a_f, double pulse_width_s, double t_adj_s)

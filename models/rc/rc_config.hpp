@@ -8,7 +8,9 @@
 
 #include "config/param_registry.hpp"
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace sehdr::rc {
 
@@ -25,17 +27,33 @@ struct RcMismatchConfig {
     std::uint64_t seed = 12;       // mismatch.rc_seed
 };
 
+// Open-switch leakage between pulses (docs/models/switch_off_leakage.md).
+struct OffLeakageConfig {
+    double r_off_ohm = std::numeric_limits<double>::infinity();  // switches.r_off at the reference temperature (Ω)
+    double reference_k = 300.0;                                  // switches.r_off_reference_temperature (K)
+    double doubling_k = 10.0;  // switches.r_off_doubling_temperature: leakage ×2 per this (K)
+    double step_rel = 0.05;    // switches.r_off_step: largest solver sub-step × κ (–)
+    bool finite() const { return std::isfinite(r_off_ohm); }
+};
+
 struct RcConfig {
     double r_on_ohm = 10e3;              // switches.r_on: on-resistance of one switch (Ω)
     double mismatch_tolerance_v = 1e-9;  // switches.mismatch_tolerance: CG target (V)
     ChargeInjectionConfig charge_injection;
     RcMismatchConfig mismatch;
+    OffLeakageConfig off;
 };
 
 // Registers switches.r_on, switches.mismatch_tolerance,
 // switches.charge_injection.{enabled,q_per_switch,sigma,seed} and
-// mismatch.{c_a_sigma_rel,r_on_sigma_rel,rc_seed}, bound to `cfg`.
+// mismatch.{c_a_sigma_rel,r_on_sigma_rel,rc_seed} and
+// switches.{r_off,r_off_reference_temperature,r_off_doubling_temperature,r_off_step},
+// bound to `cfg`.
 void register_rc_params(config::Registry& reg, RcConfig& cfg);
+
+// switches.r_off at the die temperature (noise.temperature): leakage ×2 per
+// switches.r_off_doubling_temperature above switches.r_off_reference_temperature.
+double effective_r_off_ohm(const OffLeakageConfig& off, double die_temperature_k);
 
 // Cross-key checks that need values owned by others (C_a from pixel.c_a, the
 // pulse width and T_adj from the lead's keys).  Throws config::ConfigError

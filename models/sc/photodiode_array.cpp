@@ -80,7 +80,7 @@ void photodiode_array::begin_frame(const stimuli::FrameStimulus& stim, double wi
     for (const auto& g : gain_) varies |= g.gain != 1.0;
     if (varies && planes_.tint_s.empty()) planes_.tint_s.create(H, W);
     if (!varies) planes_.tint_s.release();
-    const bool va = keep_va_plane || fx.needs_va_plane() || !switch_open_dv_v.empty();
+    const bool va = keep_va_plane || fx.needs_va_plane() || !switch_open_dv_v.empty() || open_model_acts();
     if (va && planes_.va_v.empty()) planes_.va_v.create(H, W);
     if (!va) planes_.va_v.release();
 
@@ -108,6 +108,7 @@ void photodiode_array::begin_frame(const stimuli::FrameStimulus& stim, double wi
     last_mean_v_ = params.electrical.v_reset_v;
     slew_valid_ = false;
     rc_phase_ = false;
+    if (open_model_acts()) open_model_->begin_open_frame();
     open(Segment::Kind::separate, 0.0, 0.0, false);
 }
 
@@ -171,7 +172,7 @@ void photodiode_array::split(double t_s)
     open(open_kind_, t_s, v, false);
 }
 
-kernels::PassResult photodiode_array::flush(bool store_va, const cv::Mat_<double>* va_end)
+kernels::PassSpec photodiode_array::pass_spec(bool store_va, const cv::Mat_<double>* va_end) const
 {
     kernels::PassSpec spec;
     spec.load_va = !start_uniform_;
@@ -185,11 +186,69 @@ kernels::PassResult photodiode_array::flush(bool store_va, const cv::Mat_<double
     spec.k_a_uniform = k_a_;
     spec.force_on = force_on;
     spec.va_end = va_end;
+    return spec;
+}
+
+kernels::PassResult photodiode_array::flush(bool store_va, const cv::Mat_<double>* va_end)
+{
+    if (open_model_acts()) {
+        for (const Segment& s : pending_)
+            if (s.kind == Segment::Kind::separate) return flush_open_model(va_end);
+    }
+    kernels::PassSpec spec = pass_spec(store_va, va_end);
     spec.segments = pending_;
     pending_.clear();
     ++passes_;
     const kernels::PassResult r = kernels::run_pass(planes_, spec);
     count_buffers(r.pixels_on);
+    return r;
+}
+
+kernels::PassResult photodiode_array::flush_open_model(const cv::Mat_<double>* va_end)
+{
+    // Runs of `separate` segments go to the switch model, everything else to
+    // the plane pass, in order; Va is stored throughout.
+    std::vector<Segment> segs;
+    segs.swap(pending_);
+    const cv::Mat_<double>& slew = slew_plane();
+    bool first = true;
+    bool last_was_pass = false;
+    kernels::PassResult r;
+    for (std::size_t i = 0; i < segs.size();) {
+        const bool sep = segs[i].kind == Segment::Kind::separate;
+        std::size_t j = i;
+        while (j < segs.size() && (segs[j].kind == Segment::Kind::separate) == sep) ++j;
+        kernels::PassSpec spec = pass_spec(true, va_end);
+        if (!first) {
+            spec.load_va = true;
+            spec.jump_at_start = false;
+        }
+        if (!sep) spec.segments.assign(segs.begin() + std::ptrdiff_t(i), segs.begin() + std::ptrdiff_t(j));
+        if (!sep || first) {
+            // A run of the pass, or the materialisation of the start state
+            // (common start voltage, buffer re-decision) before the open run.
+            ++passes_;
+            r = kernels::run_pass(planes_, spec);
+            last_was_pass = !sep;
+        }
+        if (sep) {
+            const std::vector<Segment> run(segs.begin() + std::ptrdiff_t(i), segs.begin() + std::ptrdiff_t(j));
+            open_model_->advance_open({planes_, slew, run, window_end_s_, params.vth_uniform_v,
+                                       params.electrical.hysteresis_v, params.electrical.va_floor_v, force_on});
+            last_was_pass = false;
+        }
+        first = false;
+        i = j;
+    }
+    if (!last_was_pass) {
+        // Sums of the end state (an empty pass changes nothing).
+        kernels::PassSpec spec = pass_spec(true, nullptr);
+        spec.load_va = true;
+        spec.jump_at_start = false;
+        r = kernels::run_pass(planes_, spec);
+    }
+    count_buffers(r.pixels_on);
+    if (on_planes_advanced) on_planes_advanced();
     return r;
 }
 

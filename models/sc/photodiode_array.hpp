@@ -136,8 +136,20 @@ public:
     // Called for every closed segment (probes follow the same arithmetic).
     std::function<void(const kernels::Segment&)> on_segment;
 
+    // The switch model's open-switch behaviour (SwitchModel::acts_when_open,
+    // e.g. off-leakage): when it acts, runs of between-pulse segments are
+    // advanced by the model instead of the per-node ramps, and the Va plane is
+    // kept.  switch_network sets it with its model (it must outlive the array's use).
+    void set_open_model(const switches::SwitchModel* m) { open_model_ = m; }
+    bool open_model_acts() const { return open_model_ && open_model_->acts_when_open(); }
+    // Called after a pass in which the open-switch model advanced the planes:
+    // probes take the planes' state (their own ramps do not see the coupling).
+    std::function<void()> on_planes_advanced;
+
 private:
     kernels::PassResult flush(bool store_va, const cv::Mat_<double>* va_end = nullptr);
+    kernels::PassResult flush_open_model(const cv::Mat_<double>* va_end);
+    kernels::PassSpec pass_spec(bool store_va, const cv::Mat_<double>* va_end) const;
     void close_open(double t_s);
     const cv::Mat_<double>& slew_plane();
     void begin_rc_phase(double t_s);
@@ -182,6 +194,7 @@ private:
     cv::Mat_<double> va_end_;  // Va at the end of the transient (solver output)
     cv::Mat_<double> slew_;    // gain-1 slew plane a_i (V/s), built once per frame
     bool slew_valid_ = false;
+    const switches::SwitchModel* open_model_ = nullptr;  // switch_network's model
 };
 
 }  // namespace sehdr::sc

@@ -38,6 +38,13 @@ sensor_chip::sensor_chip(sc_core::sc_module_name nm, const config::CoreConfig& c
     keep_va_plane = cfg.switches.model == switches::Kind::rc || cfg.output.dump_analog;
     array.on_segment = [this](const Segment& s) { mirror_segment(s); };
     array.on_va_jump = [this] { resync_probes(); };
+    array.on_planes_advanced = [this] {  // open-switch model pass: probes take the planes' state
+        for (auto& p : probes_) {
+            p.v = array.planes().va_v(p.ny, p.nx);
+            p.on = array.planes().on(p.ny, p.nx) != 0;
+            p.q = array.planes().q_s(p.ny, p.nx);
+        }
+    };
 
     SC_METHOD(control);
     sensitive << rst << gl_en << read;

@@ -4,12 +4,15 @@ namespace sehdr::sc {
 
 switch_network::switch_network(sc_core::sc_module_name nm, photodiode_array& array)
     : sc_core::sc_module(nm), array_(array), model_(std::make_unique<switches::IdealSwitches>())
-{}
+{
+    array_.set_open_model(model_.get());
+}
 
 void switch_network::set_model(std::unique_ptr<switches::SwitchModel> m)
 {
     if (!m) SC_REPORT_ERROR("sehdr/switch_network", "null switch model");
     model_ = std::move(m);
+    array_.set_open_model(model_.get());  // open-switch behaviour between pulses (off-leakage)
 }
 
 double switch_network::close(double t_s)

@@ -18,6 +18,10 @@ struct NodeGrid {
 };
 
 // `mismatch`: mismatch.enabled (R_on and C_a mismatch need the iterative solver).
-std::unique_ptr<SwitchModel> make_switch_model(Kind kind, const NodeGrid& grid, const rc::RcConfig& rc, bool mismatch);
+// A finite switches.r_off (at `die_temperature_k`, noise.temperature) wraps the
+// model in LeakySwitches: off-leakage between pulses on the same node grid
+// (per-node C_a under mismatch, uniform R_off).
+std::unique_ptr<SwitchModel> make_switch_model(Kind kind, const NodeGrid& grid, const rc::RcConfig& rc, bool mismatch,
+                                               double die_temperature_k = 300.0);
 
 }  // namespace sehdr::switches

@@ -7,18 +7,50 @@
 //    or the exact solution of the node grid's RC network over a stretch of
 //    time (`apply_closed`) and the time after which its transient is below
 //    1e-12 V (`settle_time_s`);
-//  - open switches: a model may act on Va between pulses too (finite R_off,
-//    off-leakage); `acts_when_open()` says whether it does and
-//    `apply_open` advances Va over an open stretch.  The models here do not.
+//  - open switches: a model may act on the nodes between pulses too (finite
+//    R_off, off-leakage: switches/leaky_switches.hpp); `acts_when_open()` says
+//    whether it does and `advance_open` then replaces the array's per-node
+//    ramps over a run of between-pulse segments: it advances Va, the buffers
+//    and the on-time planes itself (OpenStretch).  The models here do not.
 // Planes are on the node grid of the pixel architecture (one Va per node).
 // Plain C++: no SystemC.
 #pragma once
 
+#include "kernels/interval_update.hpp"
 #include "switches/switch_kind.hpp"
 
 #include <opencv2/core.hpp>
 
+#include <limits>
+#include <vector>
+
 namespace sehdr::switches {
+
+// A run of consecutive between-pulse (`separate`) segments, each with its own
+// gain, and what advancing the nodes over it needs.  Planes are the array's
+// node-grid planes: va_v (required, start state in, end state out), on, q_s,
+// tint_s (optional); vth_v (optional per-node threshold).
+struct OpenStretch {
+    kernels::ArrayPlanes& planes;
+    const cv::Mat_<double>& slew_v_per_s;           // a_i at gain 1 (V/s), node grid
+    const std::vector<kernels::Segment>& segments;  // kind separate, consecutive in time
+    double window_end_s = 0;                        // on-time counts only before this time
+    double vth_uniform_v = 0;                       // threshold where planes.vth_v is empty (V)
+    double hysteresis_v = 0;
+    double va_floor_v = 0;  // VL_a
+    bool force_on = false;  // linear test mode
+};
+
+// What an open-switch model reports of the frame in progress (zeros before
+// the first stretch; reset by begin_open_frame).
+struct OpenStats {
+    double r_off_ohm = std::numeric_limits<double>::infinity();  // at the die temperature (Ω)
+    int substeps = 0;                                            // solver sub-steps this frame
+    double va_bound_v = 0;                                       // ∞-norm bound of the Va error (V)
+    double max_q_error_s = 0;     // largest per-node bound of the gain-weighted on-time error (s)
+    double clipped_charge_c = 0;  // charge lost at VL_a between pulses (C)
+    cv::Mat_<double> q_error_s;   // per-node on-time error bound; |ΔVpx| ≤ I_px·q_error/C_px
+};
 
 class SwitchModel {
 public:
@@ -33,11 +65,15 @@ public:
                               double duration_s) const = 0;
     // Duration after which every transient from va is below 1e-12 V (s).
     virtual double settle_time_s(const cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain) const = 0;
-    // Open switches: whether the model changes Va between pulses, and how.
+    // Open switches: whether the model changes the nodes between pulses, and
+    // how (advances every plane of `run` over its segments).
     virtual bool acts_when_open() const { return false; }
-    virtual void apply_open(cv::Mat_<double>& /*va*/, const cv::Mat_<double>& /*slew*/, double /*gain*/,
-                            double /*duration_s*/) const
-    {}
+    virtual void advance_open(const OpenStretch& /*run*/) const {}
+    // A new frame starts (error bounds and statistics restart).
+    virtual void begin_open_frame() const {}
+    // Figures of the open-switch behaviour in the frame in progress; null when
+    // the model does not act when open.
+    virtual const OpenStats* open_stats() const { return nullptr; }
 };
 
 // Ideal switches.

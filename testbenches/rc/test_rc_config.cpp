@@ -5,6 +5,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <limits>
+
 using namespace sehdr;
 using config::ConfigError;
 
@@ -62,4 +65,60 @@ TEST_CASE("validate_rc names the key: non-positive r_on or c_a or pulse width an
     rc::RcConfig bad_s = ok;
     bad_s.charge_injection.sigma_c = -1e-18;
     CHECK_THAT(error_of(bad_s, 20e-15, 1e-6, 1e-3), Catch::Contains("switches.charge_injection.sigma"));
+}
+
+TEST_CASE("switches.r_off: default inf, accepts inf spellings and finite values, rejects the rest")
+{
+    config::Registry reg;
+    rc::RcConfig cfg;
+    rc::register_rc_params(reg, cfg);
+    CHECK(std::isinf(cfg.off.r_off_ohm));
+    CHECK_FALSE(cfg.off.finite());
+    const auto* p = reg.find("switches.r_off");
+    REQUIRE(p);
+    CHECK(p->unit_text() == "Ohm");
+    CHECK(p->default_text() == "inf");
+    CHECK(p->range_text() == "(0, inf]");
+    for (const char* k :
+         {"switches.r_off_reference_temperature", "switches.r_off_doubling_temperature", "switches.r_off_step"}) {
+        INFO(k);
+        REQUIRE(reg.find(k));
+        CHECK_FALSE(reg.find(k)->description().empty());
+        CHECK_FALSE(reg.find(k)->unit_text().empty());
+    }
+    reg.set("switches.r_off", "1e14", "--set");
+    CHECK(cfg.off.r_off_ohm == 1e14);
+    for (const char* t : {"inf", ".inf", "+Inf", "infinity"}) {
+        reg.set("switches.r_off", t, "--set");
+        CHECK(std::isinf(cfg.off.r_off_ohm));
+    }
+    for (const char* t : {"0", "-1e12", "nan", "-inf", "1e12x"}) {
+        INFO(t);
+        try {
+            reg.set("switches.r_off", t, "--set");
+            FAIL("accepted");
+        } catch (const ConfigError& e) {
+            CHECK(std::string(e.what()).find("switches.r_off") != std::string::npos);
+        }
+    }
+    // Keys without allow_infinite still refuse infinity.
+    try {
+        reg.set("switches.r_on", "inf", "--set");
+        FAIL("accepted");
+    } catch (const ConfigError& e) {
+        CHECK(std::string(e.what()).find("switches.r_on") != std::string::npos);
+    }
+}
+
+TEST_CASE("switches.r_off at the die temperature: leakage x2 per doubling temperature")
+{
+    rc::OffLeakageConfig off;
+    off.r_off_ohm = 1e14;
+    off.reference_k = 300;
+    off.doubling_k = 10;
+    CHECK(rc::effective_r_off_ohm(off, 300) == 1e14);
+    CHECK(rc::effective_r_off_ohm(off, 330) == Approx(1e14 / 8).epsilon(1e-14));
+    CHECK(rc::effective_r_off_ohm(off, 290) == Approx(2e14).epsilon(1e-14));
+    off.r_off_ohm = std::numeric_limits<double>::infinity();
+    CHECK(std::isinf(rc::effective_r_off_ohm(off, 400)));
 }

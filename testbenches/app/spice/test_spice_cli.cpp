@@ -224,6 +224,29 @@ TEST_CASE("spice: finite R_on, pulses too short for full redistribution: the exa
     CHECK(hi - lo > 0.01);
 }
 
+TEST_CASE("spice: finite R_off: the off-leakage solver between pulses against ngspice")
+{
+    REQUIRE_NGSPICE();
+    const fs::path out = fresh_dir("roff");
+    // A 6x6 HDR window with R_off*C_a = 0.1 ms against T_adj = 0.25 ms: between pulses every dark
+    // node leaks into its brighter neighbours; ngspice moves Vpx by 106 mV against R_off = inf here.
+    const auto r = run_cli("spice --window 182,30,6,6 --out " + out.string() + " " + fast(1e-3, 2.5e-4, 10e-6) +
+                           " --set switches.r_off=5e9");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const auto j = read_json(out / "spice_compare.json");
+    INFO(j.dump(1));
+    CHECK(j["r_off"]["r_off_ohm"].get<double>() == 5e9);
+    CHECK(read_text(out / "array.cir").find("g_off=2.0000000000000001e-10") != std::string::npos);  // 1/R_off
+    // The figure of docs/models/switch_off_leakage.md (section 5): Vpx and Va within 0.5 mV, integration
+    // times within 1 us (measured 0.17 mV, 1e-4 mV, 10 ns).  Buffer events are not compared: between
+    // passes a probe follows its own ramp (section 4).
+    CHECK(j["pixels"].get<int>() == 36);
+    CHECK(j["max_abs_dvpx_v"].get<double>() < 0.5e-3);
+    CHECK(j["max_abs_dva_v"].get<double>() < 0.5e-3);
+    CHECK(j["max_abs_dt_int_s"].get<double>() < 1e-6);
+}
+
 TEST_CASE("spice: buffer offset and delay")
 {
     REQUIRE_NGSPICE();

@@ -1,0 +1,418 @@
+#include "rc/off_leakage.hpp"
+
+#include "kernels/interval_update.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sehdr::rc {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Time average over [0, h] of the clipped ramp v(t) = max(v0 − σ·t, floor)
+// (σ ≤ 0: rising, never clipped).
+inline double ramp_avg(double v0, double sigma, double h, double floor_v)
+{
+    if (!(sigma > 0.0)) return v0 - 0.5 * sigma * h;
+    if (!(v0 > floor_v)) return floor_v;
+    const double t_hit = (v0 - floor_v) / sigma;
+    if (t_hit >= h) return v0 - 0.5 * sigma * h;
+    return (0.5 * (v0 + floor_v) * t_hit + floor_v * (h - t_hit)) / h;
+}
+
+// ∫_0^h |v(t) − c| dt for the same clipped ramp.
+inline double ramp_abs_dev_integral(double v0, double sigma, double h, double floor_v, double c)
+{
+    // |linear − c| from a to b over T.
+    auto lin = [](double a, double b, double T) {
+        if ((a >= 0) == (b >= 0)) return 0.5 * T * std::abs(a + b);
+        return 0.5 * T * (a * a + b * b) / std::abs(a - b);
+    };
+    if (!(sigma > 0.0)) return lin(v0 - c, v0 - sigma * h - c, h);
+    if (!(v0 > floor_v)) return h * std::abs(floor_v - c);
+    const double t_hit = std::min((v0 - floor_v) / sigma, h);
+    return lin(v0 - c, v0 - sigma * t_hit - c, t_hit) + (h - t_hit) * std::abs(floor_v - c);
+}
+
+// One buffer over a ramp of constant slew σ (falling for σ > 0, rising
+// otherwise), clipped at the floor when falling.
+inline kernels::SegmentStep step_ramp(bool on, double v0, double sigma, double h, double win,
+                                      const kernels::Thresholds& th, double floor_v)
+{
+    if (sigma >= 0.0) return kernels::step_segment(on, v0, sigma, h, win, th, floor_v);
+    kernels::SegmentStep r{0.0, on, v0 - sigma * h};
+    const double w = std::max(win, 0.0);
+    if (on) {
+        r.on_time_s = std::min(h, w);
+    } else {
+        // off -> on once the input rises strictly above rise_v.
+        const double tr = v0 > th.rise_v ? 0.0 : (th.rise_v - v0) / (-sigma);
+        if (tr < h) {
+            r.on_after = true;
+            r.on_time_s = std::max(std::min(h, w) - tr, 0.0);
+        }
+    }
+    return r;
+}
+
+}  // namespace
+
+double r_off_at(double r_off_ref_ohm, double temperature_k, double reference_k, double doubling_k)
+{
+    if (std::isinf(r_off_ref_ohm)) return r_off_ref_ohm;
+    return r_off_ref_ohm * std::exp2(-(temperature_k - reference_k) / doubling_k);
+}
+
+OffLeakageSolver::OffLeakageSolver(OffLeakageNetwork net, OffLeakageOptions opt) : net_(std::move(net)), opt_(opt)
+{
+    const int W = net_.width, H = net_.height;
+    if (W < 1 || H < 1) throw std::invalid_argument("OffLeakageSolver: grid must be at least 1x1");
+    if (!(net_.r_off_ohm > 0.0)) throw std::invalid_argument("OffLeakageSolver: r_off must be > 0 Ohm");
+    if (!(net_.c_a_f > 0.0) || !std::isfinite(net_.c_a_f))
+        throw std::invalid_argument("OffLeakageSolver: c_a must be > 0 F");
+    if (!(opt_.max_step_rel > 0.0) || opt_.max_step_rel > 0.25)
+        throw std::invalid_argument("OffLeakageSolver: max_step_rel must lie in (0, 0.25]");
+    if (!net_.c_a_plane.empty() && (net_.c_a_plane.rows != H || net_.c_a_plane.cols != W))
+        throw std::invalid_argument("OffLeakageSolver: C_a plane size differs from the grid");
+    const bool gp = !net_.g_plane.right_s.empty() || !net_.g_plane.down_s.empty();
+    if (gp && (net_.g_plane.right_s.rows != H || net_.g_plane.right_s.cols != W - 1 ||
+               net_.g_plane.down_s.rows != H - 1 || net_.g_plane.down_s.cols != W))
+        throw std::invalid_argument("OffLeakageSolver: conductance planes do not fit the grid");
+    g_uniform_ = std::isinf(net_.r_off_ohm) ? 0.0 : 1.0 / net_.r_off_ohm;
+    uniform_ = !gp && net_.c_a_plane.empty();
+    kappa_i_.create(H, W);
+    kappa_ = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            double s = 0;
+            if (x > 0) s += g_right(y, x - 1);
+            if (x + 1 < W) s += g_right(y, x);
+            if (y > 0) s += g_down(y - 1, x);
+            if (y + 1 < H) s += g_down(y, x);
+            kappa_i_(y, x) = s / c_at(y, x);
+            kappa_ = std::max(kappa_, kappa_i_(y, x));
+        }
+    if (gp && std::isinf(net_.r_off_ohm)) kappa_ = 0;  // planes ignored for open switches
+    h_max_s_ = kappa_ > 0 ? opt_.max_step_rel / kappa_ : kInf;
+}
+
+double OffLeakageSolver::g_right(int y, int x) const
+{
+    return net_.g_plane.right_s.empty() ? g_uniform_ : net_.g_plane.right_s(y, x);
+}
+
+double OffLeakageSolver::g_down(int y, int x) const
+{
+    return net_.g_plane.down_s.empty() ? g_uniform_ : net_.g_plane.down_s(y, x);
+}
+
+LeakageReport OffLeakageSolver::advance(const LeakagePlanes& P, const LeakageInputs& in,
+                                        const std::vector<LeakageStretch>& stretches)
+{
+    const int W = net_.width, H = net_.height;
+    auto fits = [&](const cv::Mat& m) { return m.rows == H && m.cols == W; };
+    if (!P.va_v || !P.on || !P.q_s || !in.slew_v_per_s)
+        throw std::invalid_argument("OffLeakageSolver::advance: va, on, q and slew planes are required");
+    if (!fits(*P.va_v) || !fits(*P.on) || !fits(*P.q_s) || !fits(*in.slew_v_per_s) || (P.tint_s && !fits(*P.tint_s)) ||
+        (P.q_error_s && !fits(*P.q_error_s)) || (in.vth_v && !fits(*in.vth_v)))
+        throw std::invalid_argument("OffLeakageSolver::advance: plane size differs from the grid");
+    LeakageReport rep;
+    for (const LeakageStretch& st : stretches) {
+        if (!(st.duration_s >= 0.0) || !std::isfinite(st.duration_s))
+            throw std::invalid_argument("OffLeakageSolver::advance: stretch duration must be finite and >= 0");
+        if (st.duration_s == 0.0) continue;
+        const int n = coupled() ? std::max(1, int(std::ceil(st.duration_s / h_max_s_))) : 1;
+        const double h = st.duration_s / n;
+        for (int k = 0; k < n; ++k) {
+            // On-time counts inside [0, window_s) of the stretch.
+            const double off = (k == n - 1) ? st.duration_s - h : k * h;
+            const Sub s{h, st.gain, std::clamp(st.window_s - off, 0.0, h)};
+            if (coupled())
+                substep(P, in, s, rep);
+            else
+                uncoupled(P, in, s, rep);
+            ++rep.substeps;
+        }
+    }
+    rep.va_bound_v = e_bound_v_;
+    if (P.q_error_s) {
+        double mx = 0;
+        cv::minMaxLoc(*P.q_error_s, nullptr, &mx);
+        rep.max_q_error_s = mx;
+    }
+    return rep;
+}
+
+void OffLeakageSolver::uncoupled(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep)
+{
+    const int W = net_.width, H = net_.height;
+    const kernels::Thresholds th_u = kernels::make_thresholds(in.vth_uniform_v, in.hysteresis_v);
+    for (int y = 0; y < H; ++y) {
+        double* vp = (*P.va_v)[y];
+        std::uint8_t* onp = (*P.on)[y];
+        double* qp = (*P.q_s)[y];
+        double* tp = P.tint_s ? (*P.tint_s)[y] : nullptr;
+        const double* ap = (*in.slew_v_per_s)[y];
+        const double* vthp = in.vth_v ? (*in.vth_v)[y] : nullptr;
+        for (int x = 0; x < W; ++x) {
+            const kernels::Thresholds th = vthp ? kernels::make_thresholds(vthp[x], in.hysteresis_v) : th_u;
+            const double slew = s.gain * ap[x];
+            const kernels::SegmentStep r =
+                kernels::step_segment(onp[x] != 0, vp[x], slew, s.h, s.win, th, in.va_floor_v);
+            const double ton = in.force_on ? s.win : r.on_time_s;
+            qp[x] += s.gain * ton;
+            if (tp) tp[x] += ton;
+            const double c = c_at(y, x);
+            rep.photo_charge_c += c * slew * s.h;
+            const double lin = vp[x] - slew * s.h;
+            if (lin < in.va_floor_v) rep.clipped_charge_c += c * (in.va_floor_v - lin);
+            onp[x] = r.on_after ? 1 : 0;
+            vp[x] = r.v_after;
+        }
+    }
+}
+
+// Rows [r0, r1) of the deterministic row-block split (kernels::kRowsPerBlock):
+// every stage below writes only its own rows and reads the 3-row stencil of
+// planes finished by the previous stage, so the result does not depend on the
+// thread count; sums are added per block, in block order.
+template <class Body>
+void OffLeakageSolver::for_blocks(Body body) const
+{
+    const int H = net_.height, nb = (H + kernels::kRowsPerBlock - 1) / kernels::kRowsPerBlock;
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, nb, 1),
+        [&](const tbb::blocked_range<int>& r) {
+            for (int b = r.begin(); b != r.end(); ++b)
+                body(b, b * kernels::kRowsPerBlock, std::min(H, (b + 1) * kernels::kRowsPerBlock));
+        },
+        tbb::simple_partitioner());
+}
+
+void OffLeakageSolver::inflow_row(const cv::Mat_<double>& v, int y, double* o) const
+{
+    // Σ_j G_ij (v_j − v_i) / C_i (V/s), terms in the order left, right, up, down.
+    const int W = net_.width, H = net_.height;
+    const double* r = v[y];
+    const double* up = y > 0 ? v[y - 1] : nullptr;
+    const double* dn = y + 1 < H ? v[y + 1] : nullptr;
+    if (!uniform_) {
+        for (int x = 0; x < W; ++x) {
+            const double vi = r[x];
+            double s = 0;
+            if (x > 0) s += g_right(y, x - 1) * (r[x - 1] - vi);
+            if (x + 1 < W) s += g_right(y, x) * (r[x + 1] - vi);
+            if (up) s += g_down(y - 1, x) * (up[x] - vi);
+            if (dn) s += g_down(y, x) * (dn[x] - vi);
+            o[x] = s / c_at(y, x);
+        }
+        return;
+    }
+    const double k = g_uniform_ / net_.c_a_f;
+    if (W == 1) {
+        o[0] = 0;
+    } else {
+        o[0] = 0.0 + (r[1] - r[0]);
+        for (int x = 1; x + 1 < W; ++x) o[x] = (0.0 + (r[x - 1] - r[x])) + (r[x + 1] - r[x]);
+        o[W - 1] = 0.0 + (r[W - 2] - r[W - 1]);
+    }
+    if (up)
+        for (int x = 0; x < W; ++x) o[x] += up[x] - r[x];
+    if (dn)
+        for (int x = 0; x < W; ++x) o[x] += dn[x] - r[x];
+    for (int x = 0; x < W; ++x) o[x] *= k;
+}
+
+void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep)
+{
+    // The method of the header comment in four sweeps over memory, each row
+    // computed from its 3-row stencil of the previous sweep's planes, rows in
+    // parallel: 1. predictor, 2. corrector with the buffers, 3. residual
+    // integrals and sups, 4. error contributions and the on-time bound.
+    const int W = net_.width, H = net_.height;
+    const double h = s.h, g = s.gain, fl = in.va_floor_v;
+    cv::Mat_<double>& va = *P.va_v;
+    const cv::Mat_<double>& a = *in.slew_v_per_s;
+    const double e0 = e_bound_v_;
+    for (cv::Mat_<double>* m : {&v0_, &d_, &wstar_, &wbar_, &u_, &iu_, &q_, &sig_, &rsup_}) m->create(H, W);
+    const int nb = (H + kernels::kRowsPerBlock - 1) / kernels::kRowsPerBlock;
+    part_.assign(std::size_t(nb), Part{});
+    auto& part = part_;
+
+    // 1. Predictor: own clipped ramp at the inflow of the sub-step start.
+    for_blocks([&](int, int r0, int r1) {
+        for (int y = r0; y < r1; ++y) {
+            double* d = d_[y];
+            inflow_row(va, y, d);
+            const double* vp = va[y];
+            const double* ap = a[y];
+            double* v0 = v0_[y];
+            double* ws = wstar_[y];
+            for (int x = 0; x < W; ++x) {
+                v0[x] = vp[x];
+                ws[x] = ramp_avg(vp[x], g * ap[x] - d[x], h, fl);
+            }
+        }
+    });
+
+    // 2. Corrector: inflow on the averages, exact ramp per node.  wbar_ <- W̄ − W̄*.
+    const kernels::Thresholds th_u = kernels::make_thresholds(in.vth_uniform_v, in.hysteresis_v);
+    for_blocks([&](int b, int r0, int r1) {
+        Part& pt = part[std::size_t(b)];
+        for (int y = r0; y < r1; ++y) {
+            double* d = d_[y];
+            inflow_row(wstar_, y, d);
+            double* vp = va[y];
+            std::uint8_t* onp = (*P.on)[y];
+            double* qp = (*P.q_s)[y];
+            double* tp = P.tint_s ? (*P.tint_s)[y] : nullptr;
+            const double* vthp = in.vth_v ? (*in.vth_v)[y] : nullptr;
+            const double* ap = a[y];
+            const double* v0p = v0_[y];
+            const double* ws = wstar_[y];
+            double* sg = sig_[y];
+            double* wd = wbar_[y];
+            double* up = u_[y];
+            double* iup = iu_[y];
+            for (int x = 0; x < W; ++x) {
+                const kernels::Thresholds th = vthp ? kernels::make_thresholds(vthp[x], in.hysteresis_v) : th_u;
+                const double v0 = v0p[x];
+                const double sigma = g * ap[x] - d[x];
+                const kernels::SegmentStep r = step_ramp(onp[x] != 0, v0, sigma, h, s.win, th, fl);
+                const double ton = in.force_on ? s.win : r.on_time_s;
+                qp[x] += g * ton;
+                if (tp) tp[x] += ton;
+                const double c = c_at(y, x);
+                pt.photo += c * g * ap[x] * h;
+                const double lin = v0 - sigma * h;
+                if (lin < fl) pt.clipped += c * (fl - lin);
+                onp[x] = r.on_after ? 1 : 0;
+                vp[x] = r.v_after;
+                sg[x] = sigma;
+                wd[x] = ramp_avg(v0, sigma, h, fl) - ws[x];
+                up[x] = std::max(std::abs(v0 - ws[x]), std::abs(r.v_after - ws[x]));
+                iup[x] = ramp_abs_dev_integral(v0, sigma, h, fl, ws[x]);
+            }
+        }
+    });
+
+    // 3. ∫r_i = h·d_i (signed, closed form); sup R_i = inflow(u)_i + 2κ_i·u_i ≥ |r_i(t)|;
+    //    integral Q_i = inflow(U)_i + 2κ_i·U_i ≥ ∫|r_i|.
+    for_blocks([&](int b, int r0, int r1) {
+        Part& pt = part[std::size_t(b)];
+        for (int y = r0; y < r1; ++y) {
+            inflow_row(wbar_, y, d_[y]);
+            double* rs = rsup_[y];
+            double* qq = q_[y];
+            inflow_row(u_, y, rs);
+            inflow_row(iu_, y, qq);
+            const double* kp = kappa_i_[y];
+            const double* up = u_[y];
+            const double* iup = iu_[y];
+            double rm = pt.r_max;
+            for (int x = 0; x < W; ++x) {
+                rs[x] += 2.0 * kp[x] * up[x];
+                qq[x] += 2.0 * kp[x] * iup[x];
+                rm = std::max(rm, rs[x]);
+            }
+            pt.r_max = rm;
+        }
+    });
+    double r_max = 0;
+    for (const Part& pt : part) r_max = std::max(r_max, pt.r_max);
+    // Propagation inside the sub-step, ∫((P_{h−s} − I) r(s))_i ds: with
+    // |(A w)_i| ≤ 2κ_i·max_{N[i]}|w_j| and ‖(P_σ − I) r‖ ≤ (e^{2κσ} − 1)‖r‖,
+    // at most 2κ_i·h·Σ_{j∈N[i]} Q_j (local) + 2κ·R_max·∫∫(e^{2κσ} − 1) (global, third order).
+    const double kh = 2.0 * kappa_ * h;
+    const double third =
+        std::max(2.0 * kappa_ * r_max * ((std::expm1(kh) - kh) / (4.0 * kappa_ * kappa_) - 0.5 * h * h), 0.0);
+    const double e_prov = e0 + h * r_max;  // ‖e(t)‖ within the sub-step
+
+    // 4. Per-node error contributions (rail cases) and the buffer on-time bound.
+    const bool qbound = P.q_error_s && !in.force_on;
+    if (qbound && (ambiguous_.rows != H || ambiguous_.cols != W))
+        ambiguous_ = cv::Mat_<std::uint8_t>(H, W, std::uint8_t(0));
+    for_blocks([&](int b, int r0, int r1) {
+        Part& pt = part[std::size_t(b)];
+        for (int y = r0; y < r1; ++y) {
+            const double* qq = q_[y];
+            const double* qu = y > 0 ? q_[y - 1] : nullptr;
+            const double* qd = y + 1 < H ? q_[y + 1] : nullptr;
+            const double* kp = kappa_i_[y];
+            const double* v0p = v0_[y];
+            const double* v1p = va[y];
+            const double* sg = sig_[y];
+            const double* rs = rsup_[y];
+            const double* d = d_[y];
+            double* qe = qbound ? (*P.q_error_s)[y] : nullptr;
+            std::uint8_t* amb = qbound ? ambiguous_[y] : nullptr;
+            const double* vthp = in.vth_v ? (*in.vth_v)[y] : nullptr;
+            double lm = pt.local_max;
+            for (int x = 0; x < W; ++x) {
+                const double kap = kp[x];
+                double qn = qq[x];
+                if (x > 0) qn += qq[x - 1];
+                if (x + 1 < W) qn += qq[x + 1];
+                if (qu) qn += qu[x];
+                if (qd) qn += qd[x];
+                const double loc2 = 2.0 * kap * h * qn;
+                const double v0 = v0p[x], v1 = v1p[x];
+                // Rail.  A node the model holds at the rail at t1 whose exact fall
+                // rate stays positive (σ_i − R_i − 2κ_i·e_prov > 0) is at the rail at
+                // t1 too once its exact unclipped continuation, within
+                // e0 + Q_i + loc2 + third of the model's lin = v0 − σ_i·h, is below it:
+                // |e_i(t1)| ≤ max(0, lin − VL_a + e0 + Q_i + loc2 + third).  Other
+                // nodes that may touch the rail: the projection is 1-Lipschitz, first
+                // order in ∫|r_i|.  The rest: the signed Duhamel term.
+                const double lin = v0 - sg[x] * h;
+                const bool falls = sg[x] - rs[x] - 2.0 * kap * e_prov > 0.0;
+                double contrib;
+                if (!(v1 > fl) && falls)
+                    contrib = std::max(0.0, qq[x] + loc2 - (fl - lin));
+                else if (!(std::min(v0, v1) - (e0 + qq[x] + loc2 + third) > fl)) {
+                    if (falls)
+                        // The model stays above the rail: either the exact node does
+                        // too (signed Duhamel term) or it reached the rail and stays
+                        // there (|e_i(t1)| = v1 − VL_a).
+                        contrib = std::max(h * std::abs(d[x]) + loc2, v1 - fl - e0 - third);
+                    else
+                        contrib = qq[x] + loc2;
+                } else {
+                    contrib = h * std::abs(d[x]) + loc2;
+                }
+                lm = std::max(lm, contrib);
+                if (!qbound) continue;
+                // Buffer on-time: within the sub-step the exact node lies within
+                // delta of the model ramp.
+                const kernels::Thresholds th = vthp ? kernels::make_thresholds(vthp[x], in.hysteresis_v) : th_u;
+                const double delta = e0 + (qq[x] + loc2) + third;
+                const double lo = std::min(v0, v1) - delta, hi = std::max(v0, v1) + delta;
+                const bool near = (lo <= th.fall_v && th.fall_v <= hi) || (lo <= th.rise_v && th.rise_v <= hi);
+                if (amb[x]) {
+                    qe[x] += g * s.win;
+                } else if (near) {
+                    const double sgm = std::abs(sg[x]);
+                    qe[x] += g * (sgm > 0 ? std::min(s.win, 2.0 * delta / sgm * (th.fall_v == th.rise_v ? 1.0 : 2.0))
+                                          : s.win);
+                }
+                const bool in_band = v1 >= th.fall_v - delta && v1 <= th.rise_v + delta;
+                amb[x] = ((amb[x] || near) && in_band) ? 1 : 0;
+            }
+            pt.local_max = lm;
+        }
+    });
+    double local_max = 0;
+    for (const Part& pt : part) {
+        rep.photo_charge_c += pt.photo;
+        rep.clipped_charge_c += pt.clipped;
+        local_max = std::max(local_max, pt.local_max);
+    }
+    e_bound_v_ = e0 + local_max + third;
+}
+
+}  // namespace sehdr::rc

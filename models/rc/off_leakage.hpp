@@ -1,0 +1,161 @@
+// Switch off-leakage: the Va grid between GL_EN pulses (docs/models/switch_off_leakage.md).
+//
+// With open switches of finite resistance R_off the Va nodes stay weakly tied
+// to their 4 neighbours:
+//     C_i·dV_i/dt = Σ_j G_ij·(V_j − V_i) − C_i·g·a_i,      V_i ≥ VL_a,
+// a node at the rail held there while its photocurrent exceeds its leakage
+// inflow (the excess charge is lost to the substrate), every buffer watching
+// its own node.  Uniform network: G = 1/R_off, C = C_a; mismatched: per-node
+// C_a and per-switch G (mismatch_redistributor.hpp's planes).
+//
+// Method: a certified sub-stepped integrator, exact in each node's own
+// photocurrent and rail, second order in the (weak) coupling.  Per sub-step h
+// at constant gain:
+//   1. predictor: each node follows its own clipped ramp at slew
+//      g·a_i − d_i(t0), d_i the leakage inflow (V/s) at the sub-step start;
+//      its time average W̄*_i over the sub-step has a closed form;
+//   2. corrector: the leakage inflow is re-evaluated on the averages,
+//      d̄_i = Σ_j G_ij (W̄*_j − W̄*_i)/C_i, and each node follows the clipped
+//      ramp at slew σ_i = g·a_i − d̄_i (rising when the inflow wins).  The
+//      buffer decisions, crossing times and the counting window are exact for
+//      that ramp (falling: step_segment of kernels/pixel_model.hpp; rising:
+//      off → on at the hysteresis rise threshold).
+// Σ_i C_i·d̄_i = 0 (antisymmetric fluxes), so Σ C·Va changes only by the
+// photocurrent and the charge lost at the rail, which is counted.
+//
+// Error bound (V, ∞-norm, computed every sub-step and reported): with the
+// model trajectory W and the exact one V, e = W − V obeys e' = −A·e + r with
+// A = C⁻¹K (zero row sums, ‖exp(−tA)‖∞ = 1, ‖A‖∞ ≤ 2κ, κ = max_i Σ_j G_ij/C_i)
+// and r_i(t) = Σ_j G_ij ((W_j(t) − W̄*_j) − (W_i(t) − W̄*_i))/C_i.  Per node
+//     e_i(t1) ≤ e(t0) + |∫r_i| + 2κ_i·h·Σ_{j∈N[i]} Q_j + third,
+// ∫r_i = h·Σ_j G_ij ((W̄_j − W̄*_j) − (W̄_i − W̄*_i))/C_i in closed form (second
+// order), Q_j = Σ_k G_jk (U_j + U_k)/C_j ≥ ∫|r_j| with U_k = ∫|W_k − W̄*_k| in
+// closed form, and a global third-order term in R = max sup|r|.  Near the rail
+// the projection breaks the signed formula: a node the model holds at the
+// rail contributes max(0, Q_i + … − (VL_a − (v0 − σ_i h))) (it is at the rail
+// in both), a node the model keeps above it max(signed term, v1 − VL_a), and
+// a node whose exact trajectory might leave the rail the first-order Q_i.
+// Buffer on-time: within a sub-step the exact node lies within
+// δ_i = e(t0) + Q_i + 2κ_i·h·Σ Q_j + third of the model ramp, so the on-time can differ only while
+// the ramp is within δ_i of a switching point: at most min(window, 2δ_i/|σ_i|)
+// per sub-step, and the whole window while the state is ambiguous (the node
+// stayed inside the hysteresis band widened by δ).  These per-node bounds are
+// accumulated gain-weighted (Δq_i; |ΔVpx_i| ≤ I_px,i·Δq_i/C_px).
+//
+// R_off = ∞: no coupling, one sub-step per stretch, every node is the ideal
+// clipped ramp evaluated by step_segment: bit for bit the ideal pass.
+#pragma once
+
+#include "kernels/pixel_model.hpp"
+#include "rc/mismatch_redistributor.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace sehdr::rc {
+
+// Resistance of an open switch at a temperature: leakage ×2 per doubling_k,
+// R_off(T) = R_off(T_ref) · 2^(−(T − T_ref)/T_double).  inf stays inf.
+double r_off_at(double r_off_ref_ohm, double temperature_k, double reference_k, double doubling_k);
+
+struct OffLeakageNetwork {
+    int width = 0, height = 0;
+    double r_off_ohm = std::numeric_limits<double>::infinity();  // every open switch (Ω)
+    double c_a_f = 20e-15;                                       // every node (F)
+    cv::Mat_<double> c_a_plane;                                  // optional per-node C_a (F); empty = uniform
+    SwitchConductances g_plane;                                  // optional per-switch G (S); empty = uniform 1/R_off
+};
+
+// One stretch with GL_EN low and constant gain.  On-time counts only during
+// the first window_s of it (the frame's counting window, see kernels).
+struct LeakageStretch {
+    double duration_s = 0;
+    double gain = 1.0;
+    double window_s = std::numeric_limits<double>::infinity();
+};
+
+// What the per-pixel pass needs besides the planes it advances.
+struct LeakageInputs {
+    const cv::Mat_<double>* slew_v_per_s = nullptr;  // a_i at gain 1 (V/s), H×W
+    const cv::Mat_<double>* vth_v = nullptr;         // optional per-pixel threshold (V)
+    double vth_uniform_v = 0.75;
+    double hysteresis_v = 0;
+    double va_floor_v = 0;
+    bool force_on = false;
+};
+
+// Planes advanced in place (H×W).  tint_s and q_error_s are optional.
+struct LeakagePlanes {
+    cv::Mat_<double>* va_v = nullptr;
+    cv::Mat_<std::uint8_t>* on = nullptr;
+    cv::Mat_<double>* q_s = nullptr;        // += gain · on-time
+    cv::Mat_<double>* tint_s = nullptr;     // += on-time
+    cv::Mat_<double>* q_error_s = nullptr;  // += bound of |Δq| (gain-weighted on-time error)
+};
+
+struct LeakageReport {
+    int substeps = 0;
+    double va_bound_v = 0;        // ∞-norm bound of the Va error at the end (V)
+    double max_q_error_s = 0;     // largest per-node bound of the gain-weighted on-time error
+    double clipped_charge_c = 0;  // charge lost at the rail (C, ≥ 0)
+    double photo_charge_c = 0;    // charge removed by the photocurrents (C, ≥ 0)
+};
+
+struct OffLeakageOptions {
+    // Largest sub-step as a fraction of 1/κ (κ = max_i Σ_j G_ij/C_i: the
+    // fastest node's leakage rate, 4/(R_off·C_a) for a uniform grid).
+    double max_step_rel = 0.05;
+};
+
+class OffLeakageSolver {
+public:
+    explicit OffLeakageSolver(OffLeakageNetwork net, OffLeakageOptions opt = {});
+
+    // Advances the planes over consecutive stretches (GL_EN low throughout).
+    // The Va error bound carries over between calls until reset_bound().
+    LeakageReport advance(const LeakagePlanes& planes, const LeakageInputs& in,
+                          const std::vector<LeakageStretch>& stretches);
+    void reset_bound() { e_bound_v_ = 0; }
+    double va_bound_v() const { return e_bound_v_; }
+
+    bool coupled() const { return kappa_ > 0; }
+    double kappa_per_s() const { return kappa_; }  // κ (1/s)
+    double substep_s() const { return h_max_s_; }  // largest sub-step (s), inf when uncoupled
+    double r_off_ohm() const { return net_.r_off_ohm; }
+    int width() const { return net_.width; }
+    int height() const { return net_.height; }
+
+private:
+    struct Sub {
+        double h, gain, win;
+    };
+    void substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep);
+    template <class Body>
+    void for_blocks(Body body) const;
+    // Row y of Σ_j G_ij (v_j − v_i) / C_i (V/s) into o (W values).
+    void inflow_row(const cv::Mat_<double>& v, int y, double* o) const;
+    void uncoupled(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep);
+    double g_right(int y, int x) const;  // between (x,y) and (x+1,y)
+    double g_down(int y, int x) const;   // between (x,y) and (x,y+1)
+    double c_at(int y, int x) const { return net_.c_a_plane.empty() ? net_.c_a_f : net_.c_a_plane(y, x); }
+
+    OffLeakageNetwork net_;
+    OffLeakageOptions opt_;
+    double g_uniform_ = 0;  // 1/R_off (S)
+    double kappa_ = 0;
+    double h_max_s_ = std::numeric_limits<double>::infinity();
+    double e_bound_v_ = 0;
+    cv::Mat_<double> kappa_i_;  // Σ_j G_ij / C_i per node (1/s)
+    bool uniform_ = true;       // uniform G and C_a: the vectorised stencil
+    cv::Mat_<double> v0_, d_, wstar_, wbar_, u_, iu_, q_, sig_, rsup_;
+    struct Part {
+        double photo = 0, clipped = 0, r_max = 0, local_max = 0;
+    };
+    std::vector<Part> part_;  // per row block
+    cv::Mat_<std::uint8_t> ambiguous_;
+};
+
+}  // namespace sehdr::rc

@@ -1,0 +1,353 @@
+// Switch off-leakage between pulses (rc/off_leakage.hpp): the R_off = inf
+// limit bit for bit, the R_off -> inf limit, an independent fine-step
+// integration (explicit Euler, buffers by interpolation inside each tiny
+// step) on small odd and even grids with rail clipping, hysteresis, rising
+// nodes and mismatch, and charge conservation.
+#include "rc/off_leakage.hpp"
+
+#include <catch2/catch.hpp>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <random>
+
+using namespace sehdr::rc;
+namespace k = sehdr::kernels;
+
+namespace {
+
+constexpr double kC = 20e-15;
+
+struct Scene {
+    int w, h;
+    cv::Mat_<double> va, slew, vth;
+    cv::Mat_<std::uint8_t> on;
+    cv::Mat_<double> q, tint, qerr;
+};
+
+// A checkerboard-ish HDR pattern: dim (0.05 V/s), mid and bright (clips within
+// a stretch) nodes, starting around the threshold so that buffers cross.
+Scene make_scene(int w, int h, std::uint64_t seed, double v_start = 0.9)
+{
+    Scene s{w, h, {}, {}, {}, {}, {}, {}, {}};
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    s.va.create(h, w);
+    s.slew.create(h, w);
+    s.vth.create(h, w);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const int cls = (x / 2 + y) % 3;
+            s.slew(y, x) = cls == 0 ? 0.05 * (1 + u(rng)) : cls == 1 ? 20.0 * (1 + u(rng)) : 400.0 * (1 + u(rng));
+            s.va(y, x) = v_start + 0.05 * (u(rng) - 0.5);
+            s.vth(y, x) = 0.75 + 0.01 * (u(rng) - 0.5);
+        }
+    s.on = cv::Mat_<std::uint8_t>(h, w, std::uint8_t(1));
+    s.q = cv::Mat_<double>(h, w, 0.0);
+    s.tint = cv::Mat_<double>(h, w, 0.0);
+    s.qerr = cv::Mat_<double>(h, w, 0.0);
+    return s;
+}
+
+LeakagePlanes planes_of(Scene& s) { return {&s.va, &s.on, &s.q, &s.tint, &s.qerr}; }
+
+// Independent reference: explicit Euler on C dV/dt = Σ G (Vj − Vi) − C g a
+// with the rail (a node at the floor stops discharging but keeps its inflow),
+// dt far below the network time constant; each buffer follows the straight
+// line of each tiny step (hysteresis both ways).
+struct Reference {
+    cv::Mat_<double> va, q;
+    cv::Mat_<std::uint8_t> on;
+};
+
+Reference fine_reference(const Scene& s0, const cv::Mat_<double>& c, const std::function<double(int, int, int, int)>& g,
+                         const std::vector<LeakageStretch>& st, double hyst, double floor_v, double dt_target)
+{
+    Reference r{s0.va.clone(), cv::Mat_<double>(s0.h, s0.w, 0.0), s0.on.clone()};
+    const int W = s0.w, H = s0.h;
+    for (const auto& seg : st) {
+        const int n = std::max(1, int(std::ceil(seg.duration_s / dt_target)));
+        const double dt = seg.duration_s / n;
+        for (int k = 0; k < n; ++k) {
+            const double t0 = k * dt;
+            const double win = std::clamp(seg.window_s - t0, 0.0, dt);
+            cv::Mat_<double> nv = r.va.clone();
+            for (int y = 0; y < H; ++y)
+                for (int x = 0; x < W; ++x) {
+                    double in = 0;
+                    const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+                    for (const auto& p : nb) {
+                        if (p[0] < 0 || p[0] >= W || p[1] < 0 || p[1] >= H) continue;
+                        in += g(x, y, p[0], p[1]) * (r.va(p[1], p[0]) - r.va(y, x));
+                    }
+                    const double v0 = r.va(y, x);
+                    const double v1 = std::max(v0 + dt * (in / c(y, x) - seg.gain * s0.slew(y, x)), floor_v);
+                    nv(y, x) = v1;
+                    const k::Thresholds th = k::make_thresholds(s0.vth(y, x), hyst);
+                    bool on = r.on(y, x) != 0;
+                    double ton = 0;
+                    if (on) {
+                        if (v1 < th.fall_v) {
+                            const double f = (v0 - th.fall_v) / (v0 - v1);
+                            ton = std::min(std::clamp(f, 0.0, 1.0) * dt, win);
+                            on = false;
+                        } else {
+                            ton = win;
+                        }
+                    } else if (v1 > th.rise_v) {
+                        const double f = (th.rise_v - v0) / (v1 - v0);
+                        ton = std::max(win - std::clamp(f, 0.0, 1.0) * dt, 0.0);
+                        on = true;
+                    }
+                    r.q(y, x) += seg.gain * ton;
+                    r.on(y, x) = on ? 1 : 0;
+                }
+            r.va = nv;
+        }
+    }
+    return r;
+}
+
+double max_abs_diff(const cv::Mat_<double>& a, const cv::Mat_<double>& b)
+{
+    double m = 0;
+    cv::minMaxLoc(cv::abs(a - b), nullptr, &m);
+    return m;
+}
+
+double weighted_sum(const cv::Mat_<double>& v, const cv::Mat_<double>& c) { return cv::sum(v.mul(c))[0]; }
+
+const std::vector<LeakageStretch> kStretches = {
+    {5.6e-3, 1.0, 1.0}, {2.0e-3, 0.7, 1.0}, {3.6e-3, 1.3, 2.5e-3}};  // gain step, window ends inside the last
+
+}  // namespace
+
+TEST_CASE("R_off = inf is the ideal clipped ramp of step_segment, bit for bit")
+{
+    Scene s = make_scene(7, 5, 1);
+    Scene ref = make_scene(7, 5, 1);
+    OffLeakageSolver sol({7, 5, std::numeric_limits<double>::infinity(), kC, {}, {}});
+    REQUIRE_FALSE(sol.coupled());
+    LeakageInputs in{&s.slew, &s.vth, 0.75, 0.02, 0.0, false};
+    const LeakageReport rep = sol.advance(planes_of(s), in, kStretches);
+    CHECK(rep.substeps == 3);
+    CHECK(rep.va_bound_v == 0.0);
+    for (int y = 0; y < 5; ++y)
+        for (int x = 0; x < 7; ++x) {
+            bool on = true;
+            double v = ref.va(y, x), q = 0;
+            for (const auto& st : kStretches) {
+                const auto th = k::make_thresholds(ref.vth(y, x), 0.02);
+                const auto r = k::step_segment(on, v, st.gain * ref.slew(y, x), st.duration_s,
+                                               std::clamp(st.window_s, 0.0, st.duration_s), th, 0.0);
+                q += st.gain * r.on_time_s;
+                on = r.on_after;
+                v = r.v_after;
+            }
+            CHECK(s.va(y, x) == v);
+            CHECK(s.q(y, x) == q);
+            CHECK((s.on(y, x) != 0) == on);
+        }
+}
+
+TEST_CASE("R_off -> inf converges to the ideal ramp")
+{
+    Scene s = make_scene(6, 4, 2);
+    Scene ideal = make_scene(6, 4, 2);
+    OffLeakageSolver sol({6, 4, 1e30, kC, {}, {}});
+    OffLeakageSolver open({6, 4, std::numeric_limits<double>::infinity(), kC, {}, {}});
+    LeakageInputs in{&s.slew, &s.vth, 0.75, 0.0, 0.0, false};
+    LeakageInputs in_i{&ideal.slew, &ideal.vth, 0.75, 0.0, 0.0, false};
+    const auto rep = sol.advance(planes_of(s), in, kStretches);
+    open.advance(planes_of(ideal), in_i, kStretches);
+    CHECK(rep.substeps == 3);  // one sub-step per stretch: 1/κ is 1.25e15 s
+    CHECK(max_abs_diff(s.va, ideal.va) < 1e-12);
+    CHECK(max_abs_diff(s.q, ideal.q) < 1e-15);
+    CHECK(rep.va_bound_v < 1e-12);
+}
+
+TEST_CASE("Finite R_off agrees with a fine-step integration within the reported bounds (odd and even grids)")
+{
+    for (auto [w, h, r_off] : {std::tuple{5, 7, 1e12}, std::tuple{6, 4, 1e13}, std::tuple{9, 9, 2e11}}) {
+        CAPTURE(w, h, r_off);
+        for (double hyst : {0.0, 0.03}) {
+            CAPTURE(hyst);
+            Scene s = make_scene(w, h, 3);
+            const Scene s0 = make_scene(w, h, 3);
+            Scene ideal = make_scene(w, h, 3);
+            OffLeakageSolver sol({w, h, r_off, kC, {}, {}});
+            LeakageInputs in{&s.slew, &s.vth, 0.75, hyst, 0.0, false};
+            const auto rep = sol.advance(planes_of(s), in, kStretches);
+            const cv::Mat_<double> c(h, w, kC);
+            const auto ref = fine_reference(
+                s0, c, [&](int, int, int, int) { return 1.0 / r_off; }, kStretches, hyst, 0.0, 2e-7);
+            // Euler's own error at dt = 0.2 µs: well below 1 µV here.
+            const double dva = max_abs_diff(s.va, ref.va);
+            CHECK(dva <= rep.va_bound_v + 1e-6);
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x) {
+                    CAPTURE(x, y, s.q(y, x), ref.q(y, x), s.qerr(y, x));
+                    CHECK(std::abs(s.q(y, x) - ref.q(y, x)) <= s.qerr(y, x) + 2e-6);
+                }
+            // The leakage is not negligible here, so the test can fail: the
+            // ideal (open-switch) answer lies far outside the bound.
+            OffLeakageSolver open({w, h, std::numeric_limits<double>::infinity(), kC, {}, {}});
+            LeakageInputs in_i{&ideal.slew, &ideal.vth, 0.75, hyst, 0.0, false};
+            open.advance(planes_of(ideal), in_i, kStretches);
+            CHECK(max_abs_diff(ideal.va, ref.va) > 10 * (rep.va_bound_v + 1e-6));
+            WARN("grid " << w << "x" << h << " R_off " << r_off << " hyst " << hyst << ": |dVa| " << dva << " bound "
+                         << rep.va_bound_v << " max q bound " << rep.max_q_error_s << " substeps " << rep.substeps
+                         << "; ideal off by " << max_abs_diff(ideal.va, ref.va));
+        }
+    }
+}
+
+TEST_CASE("Halving the sub-step shrinks the error at second order")
+{
+    const int w = 7, h = 5;
+    const double r_off = 1e12;
+    const Scene s0 = make_scene(w, h, 4);
+    const cv::Mat_<double> c(h, w, kC);
+    const auto ref = fine_reference(
+        s0, c, [&](int, int, int, int) { return 1.0 / r_off; }, kStretches, 0.0, 0.0, 1e-7);
+    double err[2], bnd[2];
+    for (int i = 0; i < 2; ++i) {
+        Scene s = make_scene(w, h, 4);
+        OffLeakageSolver sol({w, h, r_off, kC, {}, {}}, OffLeakageOptions{i == 0 ? 0.1 : 0.05});
+        LeakageInputs in{&s.slew, &s.vth, 0.75, 0.0, 0.0, false};
+        bnd[i] = sol.advance(planes_of(s), in, kStretches).va_bound_v;
+        err[i] = max_abs_diff(s.va, ref.va);
+    }
+    WARN("error " << err[0] << " -> " << err[1] << ", bound " << bnd[0] << " -> " << bnd[1]);
+    CHECK(err[1] < 0.4 * err[0]);
+    CHECK(bnd[1] < bnd[0]);
+}
+
+TEST_CASE("A node below threshold next to high nodes rises back through the rise point (off -> on)")
+{
+    // 3x3: centre dark-ish node at 0.70 V with hysteresis 20 mV, its
+    // neighbours at 1.4 V and dim: the inflow raises it above 0.76 V.
+    const int w = 3, h = 3;
+    Scene s = make_scene(w, h, 5);
+    s.va.setTo(1.4);
+    s.slew.setTo(0.01);
+    s.vth.setTo(0.75);
+    s.va(1, 1) = 0.70;
+    s.on(1, 1) = 0;
+    const Scene s0 = s;
+    Scene sc{
+        w, h, s.va.clone(), s.slew.clone(), s.vth.clone(), s.on.clone(), s.q.clone(), s.tint.clone(), s.qerr.clone()};
+    const double r_off = 1e12;
+    OffLeakageSolver sol({w, h, r_off, kC, {}, {}});
+    LeakageInputs in{&sc.slew, &sc.vth, 0.75, 0.02, 0.0, false};
+    const std::vector<LeakageStretch> st = {{5.6e-3, 1.0, 1.0}};
+    sol.advance(planes_of(sc), in, st);
+    const cv::Mat_<double> c(h, w, kC);
+    const auto ref = fine_reference(
+        s0, c, [&](int, int, int, int) { return 1.0 / r_off; }, st, 0.02, 0.0, 1e-7);
+    REQUIRE(ref.on(1, 1) == 1);
+    CHECK(sc.on(1, 1) == 1);
+    CHECK(sc.q(1, 1) > 1e-3);
+    CHECK(std::abs(sc.q(1, 1) - ref.q(1, 1)) <= sc.qerr(1, 1) + 1e-6);
+}
+
+TEST_CASE("Charge: sum C_a*Va changes only by the photocurrent and the charge lost at the rail (uniform and mismatched)")
+{
+    for (bool mism : {false, true}) {
+        CAPTURE(mism);
+        const int w = 8, h = 5;
+        Scene s = make_scene(w, h, 6, 0.6);
+        OffLeakageNetwork net{w, h, 5e11, kC, {}, {}};
+        cv::Mat_<double> c(h, w, kC);
+        if (mism) {
+            net.c_a_plane = make_c_a_plane(w, h, kC, 0.05, 11);
+            net.g_plane = make_conductances(w, h, 5e11, 0.3, 12);
+            c = net.c_a_plane;
+        }
+        const double q0 = weighted_sum(s.va, c);
+        OffLeakageSolver sol(net);
+        LeakageInputs in{&s.slew, &s.vth, 0.75, 0.0, 0.0, false};
+        const auto rep = sol.advance(planes_of(s), in, kStretches);
+        REQUIRE(rep.clipped_charge_c > 0);  // bright nodes reach the rail
+        const double q1 = weighted_sum(s.va, c);
+        CHECK(std::abs((q1 - q0) - (rep.clipped_charge_c - rep.photo_charge_c)) <= 1e-12 * rep.photo_charge_c);
+        double vmin = 0;
+        cv::minMaxLoc(s.va, &vmin, nullptr);
+        CHECK(vmin >= 0.0);
+    }
+}
+
+TEST_CASE("Mismatched C_a and R_off agree with the fine-step integration within the bounds")
+{
+    const int w = 5, h = 6;
+    const double r_off = 1e12;
+    OffLeakageNetwork net{w, h, r_off, kC, make_c_a_plane(w, h, kC, 0.05, 21), make_conductances(w, h, r_off, 0.3, 22)};
+    Scene s = make_scene(w, h, 7);
+    const Scene s0 = make_scene(w, h, 7);
+    OffLeakageSolver sol(net);
+    LeakageInputs in{&s.slew, &s.vth, 0.75, 0.0, 0.0, false};
+    const auto rep = sol.advance(planes_of(s), in, kStretches);
+    auto g = [&](int x, int y, int x2, int y2) {
+        if (y == y2) return net.g_plane.right_s(y, std::min(x, x2));
+        return net.g_plane.down_s(std::min(y, y2), x);
+    };
+    const auto ref = fine_reference(s0, net.c_a_plane, g, kStretches, 0.0, 0.0, 2e-7);
+    CHECK(max_abs_diff(s.va, ref.va) <= rep.va_bound_v + 1e-6);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) CHECK(std::abs(s.q(y, x) - ref.q(y, x)) <= s.qerr(y, x) + 2e-6);
+}
+
+TEST_CASE("Leakage doubles per doubling temperature: R_off(T)")
+{
+    CHECK(r_off_at(1e14, 300.0, 300.0, 8.0) == 1e14);
+    CHECK(r_off_at(1e14, 308.0, 300.0, 8.0) == Approx(0.5e14).epsilon(1e-14));
+    CHECK(r_off_at(1e14, 284.0, 300.0, 8.0) == Approx(4e14).epsilon(1e-14));
+    CHECK(std::isinf(r_off_at(std::numeric_limits<double>::infinity(), 350.0, 300.0, 8.0)));
+}
+
+TEST_CASE("Bad solver arguments are rejected")
+{
+    CHECK_THROWS_AS(OffLeakageSolver({0, 3, 1e12, kC, {}, {}}), std::invalid_argument);
+    CHECK_THROWS_AS(OffLeakageSolver({3, 3, -1.0, kC, {}, {}}), std::invalid_argument);
+    CHECK_THROWS_AS(OffLeakageSolver({3, 3, 1e12, 0.0, {}, {}}), std::invalid_argument);
+    CHECK_THROWS_AS(OffLeakageSolver({3, 3, 1e12, kC, {}, {}}, OffLeakageOptions{0.5}), std::invalid_argument);
+    Scene s = make_scene(4, 3, 1);
+    OffLeakageSolver sol({3, 3, 1e12, kC, {}, {}});
+    LeakageInputs in{&s.slew, nullptr, 0.75, 0.0, 0.0, false};
+    CHECK_THROWS_AS(sol.advance(planes_of(s), in, kStretches), std::invalid_argument);
+}
+
+TEST_CASE("Off-leakage rows run in parallel: bit-identical planes and bounds for 1, 2 and 4 threads")
+{
+    // 45 x 37: several row blocks and a partial last block; mismatched C_a takes the general stencil.
+    for (const bool mismatched : {false, true}) {
+        INFO("mismatched C_a: " << mismatched);
+        cv::Mat_<double> ref_va, ref_q, ref_qerr;
+        double ref_bound = -1, ref_clip = -1;
+        for (const int threads : {1, 2, 4}) {
+            Scene s = make_scene(45, 37, 11);
+            cv::Mat_<double> c(37, 45, kC);
+            if (mismatched)
+                for (int y = 0; y < 37; ++y)
+                    for (int x = 0; x < 45; ++x) c(y, x) = kC * (1.0 + 0.02 * std::sin(0.7 * x + 1.3 * y));
+            OffLeakageSolver sol({45, 37, 5e11, kC, mismatched ? c : cv::Mat_<double>(), {}});
+            const LeakageInputs in{&s.slew, &s.vth, 0.75, 0.02, 0.0, false};
+            tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+            const LeakageReport rep = sol.advance(planes_of(s), in, kStretches);
+            if (ref_bound < 0) {
+                ref_va = s.va.clone();
+                ref_q = s.q.clone();
+                ref_qerr = s.qerr.clone();
+                ref_bound = rep.va_bound_v;
+                ref_clip = rep.clipped_charge_c;
+                continue;
+            }
+            INFO("threads: " << threads);
+            CHECK(cv::norm(s.va, ref_va, cv::NORM_INF) == 0.0);
+            CHECK(cv::norm(s.q, ref_q, cv::NORM_INF) == 0.0);
+            CHECK(cv::norm(s.qerr, ref_qerr, cv::NORM_INF) == 0.0);
+            CHECK(rep.va_bound_v == ref_bound);
+            CHECK(rep.clipped_charge_c == ref_clip);
+        }
+    }
+}
