@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 namespace sehdr::rc {
 
@@ -20,8 +21,8 @@ inline double ramp_avg(double v0, double sigma, double h, double floor_v)
 {
     if (!(sigma > 0.0)) return v0 - 0.5 * sigma * h;
     if (!(v0 > floor_v)) return floor_v;
+    if (v0 - sigma * h >= floor_v) return v0 - 0.5 * sigma * h;  // not clipped within h (no division)
     const double t_hit = (v0 - floor_v) / sigma;
-    if (t_hit >= h) return v0 - 0.5 * sigma * h;
     return (0.5 * (v0 + floor_v) * t_hit + floor_v * (h - t_hit)) / h;
 }
 
@@ -35,6 +36,7 @@ inline double ramp_abs_dev_integral(double v0, double sigma, double h, double fl
     };
     if (!(sigma > 0.0)) return lin(v0 - c, v0 - sigma * h - c, h);
     if (!(v0 > floor_v)) return h * std::abs(floor_v - c);
+    if (v0 - sigma * h >= floor_v) return lin(v0 - c, v0 - sigma * h - c, h);  // not clipped within h
     const double t_hit = std::min((v0 - floor_v) / sigma, h);
     return lin(v0 - c, v0 - sigma * t_hit - c, t_hit) + (h - t_hit) * std::abs(floor_v - c);
 }
@@ -44,7 +46,13 @@ inline double ramp_abs_dev_integral(double v0, double sigma, double h, double fl
 inline kernels::SegmentStep step_ramp(bool on, double v0, double sigma, double h, double win,
                                       const kernels::Thresholds& th, double floor_v)
 {
-    if (sigma >= 0.0) return kernels::step_segment(on, v0, sigma, h, win, th, floor_v);
+    if (sigma >= 0.0) {
+        // Falling: step_segment, without its division where the ramp stays above the
+        // fall point over the whole sub-step (the common case of an on buffer).
+        const double lin = v0 - sigma * h;
+        if (!on || !(lin < th.fall_v)) return {on ? std::max(win, 0.0) : 0.0, on, std::max(lin, floor_v)};
+        return kernels::step_segment(on, v0, sigma, h, win, th, floor_v);
+    }
     kernels::SegmentStep r{0.0, on, v0 - sigma * h};
     const double w = std::max(win, 0.0);
     if (on) {
@@ -215,17 +223,34 @@ void OffLeakageSolver::inflow_row(const cv::Mat_<double>& v, int y, double* o) c
     }
     const double k = g_uniform_ / net_.c_a_f;
     if (W == 1) {
-        o[0] = 0;
-    } else {
-        o[0] = 0.0 + (r[1] - r[0]);
-        for (int x = 1; x + 1 < W; ++x) o[x] = (0.0 + (r[x - 1] - r[x])) + (r[x + 1] - r[x]);
-        o[W - 1] = 0.0 + (r[W - 2] - r[W - 1]);
+        double t = 0.0;
+        if (up) t += up[0] - r[0];
+        if (dn) t += dn[0] - r[0];
+        o[0] = t * k;
+        return;
     }
-    if (up)
-        for (int x = 0; x < W; ++x) o[x] += up[x] - r[x];
-    if (dn)
-        for (int x = 0; x < W; ++x) o[x] += dn[x] - r[x];
-    for (int x = 0; x < W; ++x) o[x] *= k;
+    // One pass per row, no per-node branch in the interior (vectorised); the
+    // missing neighbours of the border rows are selected outside the loop.
+    auto row = [&](auto has_up, auto has_dn) {
+        auto tail = [&](int x, double t) {
+            if constexpr (decltype(has_up)::value) t += up[x] - r[x];
+            if constexpr (decltype(has_dn)::value) t += dn[x] - r[x];
+            return t * k;
+        };
+        o[0] = tail(0, 0.0 + (r[1] - r[0]));
+        for (int x = 1; x + 1 < W; ++x) o[x] = tail(x, (0.0 + (r[x - 1] - r[x])) + (r[x + 1] - r[x]));
+        o[W - 1] = tail(W - 1, 0.0 + (r[W - 2] - r[W - 1]));
+    };
+    using T = std::true_type;
+    using F = std::false_type;
+    if (up && dn)
+        row(T{}, T{});
+    else if (up)
+        row(T{}, F{});
+    else if (dn)
+        row(F{}, T{});
+    else
+        row(F{}, F{});
 }
 
 void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep)
@@ -279,6 +304,7 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
             double* wd = wbar_[y];
             double* up = u_[y];
             double* iup = iu_[y];
+            const double* cp = net_.c_a_plane.empty() ? nullptr : net_.c_a_plane[y];
             for (int x = 0; x < W; ++x) {
                 const kernels::Thresholds th = vthp ? kernels::make_thresholds(vthp[x], in.hysteresis_v) : th_u;
                 const double v0 = v0p[x];
@@ -287,7 +313,7 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 const double ton = in.force_on ? s.win : r.on_time_s;
                 qp[x] += g * ton;
                 if (tp) tp[x] += ton;
-                const double c = c_at(y, x);
+                const double c = cp ? cp[x] : net_.c_a_f;
                 pt.photo += c * g * ap[x] * h;
                 const double lin = v0 - sigma * h;
                 if (lin < fl) pt.clipped += c * (fl - lin);
