@@ -55,8 +55,3 @@ set(SEHDR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "shared/ beside 
 add_subdirectory(models)
 add_subdirectory(stimuli)
 add_subdirectory(testbenches)
-# Clang 14 has no target_clones on function templates: models/kernels/adc.cpp is
-# built with its default clone only (results do not depend on the clone).
-if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  set_property(SOURCE ${CMAKE_SOURCE_DIR}/models/kernels/adc.cpp DIRECTORY models APPEND PROPERTY COMPILE_OPTIONS "-Dtarget_clones(...)=")
-endif()
