@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <random>
 #include <set>
@@ -124,6 +125,15 @@ struct Ctx {
         return n.Scalar();
     }
 
+    // true or false (yaml-cpp's as<bool>(fallback) would take "maybe" as false).
+    bool flag(const YAML::Node& n, const std::string& where) const
+    {
+        bool b = false;
+        if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b))
+            fail(where, fmt::format("expected true or false, got '{}'", n.IsScalar() ? n.Scalar() : "a list or map"));
+        return b;
+    }
+
     double number(const YAML::Node& n, const std::string& where) const
     {
         const std::string t = trim(scalar(n, where));
@@ -135,6 +145,31 @@ struct Ctx {
         return v;
     }
 };
+
+// Every map of the spec: plain keys, each once (yaml-cpp would keep the last of
+// two equal keys, silently).  Names the key path and both lines.
+void check_keys(const Ctx& c, const YAML::Node& n, const std::string& path)
+{
+    if (n.IsSequence()) {
+        for (std::size_t i = 0; i < n.size(); ++i) check_keys(c, n[i], fmt::format("{}[{}]", path, i));
+        return;
+    }
+    if (!n.IsMap()) return;
+    std::map<std::string, int> seen;  // key -> line
+    for (const auto& kv : n) {
+        const std::string where = path.empty() ? "top level" : path;
+        if (!kv.first.IsScalar())
+            c.fail(fmt::format("{} (line {})", where, kv.first.Mark().line + 1), "keys must be plain names");
+        const std::string k = kv.first.Scalar();
+        const std::string full = path.empty() ? k : path + "." + k;
+        const int line = kv.first.Mark().line + 1;
+        if (const auto it = seen.find(k); it != seen.end())
+            c.fail(fmt::format("{} (line {})", full, line),
+                   fmt::format("duplicate key (first given on line {})", it->second));
+        seen.emplace(k, line);
+        check_keys(c, kv.second, full);
+    }
+}
 
 std::string show_number(double v, const Param& p)
 {
@@ -172,7 +207,7 @@ std::vector<std::string> value_list(Ctx& c, const Param& p, const YAML::Node& n,
             c.fail(where, fmt::format("a range needs a numeric key; {} is not", p.key()));
         if (!n["from"] || !n["to"]) c.fail(where, "a range needs `from` and `to`");
         const double from = c.number(n["from"], where + ".from"), to = c.number(n["to"], where + ".to");
-        const bool log = n["log"] ? n["log"].as<bool>(false) : false;
+        const bool log = n["log"] ? c.flag(n["log"], where + ".log") : false;
         if (n["step"] && n["num"]) c.fail(where, "give `step` or `num`, not both");
         if (n["step"]) {
             if (log) c.fail(where, "`log` goes with `num`, not `step`");
@@ -258,11 +293,14 @@ struct RandomKey {
 
 SweepSpec load_sweep_spec(const fs::path& spec_file)
 {
-    std::ifstream in(spec_file);
-    if (!in) throw ConfigError(fmt::format("--spec {}: cannot read the file", spec_file.string()));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parse_sweep_spec(ss.str(), spec_file);
+    // The rules of --config: bounded read, no directory, no NUL bytes.
+    std::string text;
+    try {
+        text = config::Registry::read_config_text(spec_file.string());
+    } catch (const ConfigError& e) {
+        throw ConfigError(std::string("--spec ") + e.what());
+    }
+    return parse_sweep_spec(text, spec_file);
 }
 
 SweepSpec parse_sweep_spec(const std::string& text, const fs::path& spec_file)
@@ -273,12 +311,16 @@ SweepSpec parse_sweep_spec(const std::string& text, const fs::path& spec_file)
     s.spec_file = fs::absolute(spec_file);
     const fs::path dir = s.spec_file.parent_path();
 
+    config::Registry::check_single_document(text, c.file);
     YAML::Node root;
     try {
         root = YAML::Load(text);
+    } catch (const std::bad_alloc&) {
+        throw ConfigError(fmt::format("{}: malformed YAML (the parser ran out of memory)", c.file));
     } catch (const YAML::Exception& e) {
         throw ConfigError(fmt::format("{}:{}: malformed YAML: {}", c.file, e.mark.line + 1, e.msg));
     }
+    check_keys(c, root, "");
     if (!root.IsMap()) c.fail("top level", "expected a map with base, set, grid, zip, random, objectives, timeout");
     for (const auto& kv : root) {
         const std::string k = kv.first.as<std::string>();
@@ -291,11 +333,11 @@ SweepSpec parse_sweep_spec(const std::string& text, const fs::path& spec_file)
     if (root["base"]) {
         const fs::path b = c.scalar(root["base"], "base");
         s.base = fs::absolute(b.is_absolute() ? b : dir / b).lexically_normal();
-        std::ifstream bin(s.base);
-        if (!bin) c.fail("base", fmt::format("cannot read the run configuration '{}'", s.base.string()));
-        std::stringstream bs;
-        bs << bin.rdbuf();
-        s.base_text = bs.str();
+        try {
+            s.base_text = config::Registry::read_config_text(s.base.string());
+        } catch (const ConfigError& e) {
+            c.fail("base", fmt::format("the run configuration: {}", e.what()));
+        }
         // The base must be a valid run configuration on its own (values checked too).
         try {
             config::Registry r;
@@ -415,7 +457,7 @@ SweepSpec parse_sweep_spec(const std::string& text, const fs::path& spec_file)
                     c.fail(where, fmt::format("unknown field '{}' (from, to, log)", fk));
             }
             RandomKey x{&p, c.number(kn["from"], where + ".from"), c.number(kn["to"], where + ".to"),
-                        kn["log"] ? kn["log"].as<bool>(false) : false};
+                        kn["log"] ? c.flag(kn["log"], where + ".log") : false};
             if (x.to < x.from) c.fail(where, "`to` is below `from`");
             if (x.log && x.from <= 0) c.fail(where, "a log range needs from > 0");
             rk.push_back(x);

@@ -462,7 +462,7 @@ std::string Registry::suggest_section(const std::string& name) const
     return "; did you mean section '" + best + "'?";
 }
 
-void Registry::load_yaml_text(const std::string& text, const std::string& name)
+void Registry::check_single_document(const std::string& text, const std::string& name)
 {
     // A second document would be ignored by YAML::Load.  (YAML::LoadAll is not
     // used: on a stray top-level ',' it loops, allocating documents without end.)
@@ -493,6 +493,22 @@ void Registry::load_yaml_text(const std::string& text, const std::string& name)
             if (!marker && b != std::string::npos && line[b] != '#' && line[b] != '%') content = true;
         }
     }
+}
+
+void Registry::load_yaml_text(const std::string& text, const std::string& name)
+{
+    check_single_document(text, name);
+    // Content: a line that is not blank, a comment, a directive or a document marker.
+    bool content = false;
+    {
+        std::istringstream lines(text);
+        for (std::string line; !content && std::getline(lines, line);) {
+            const bool marker = (line.rfind("---", 0) == 0 || line.rfind("...", 0) == 0) &&
+                                (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+            const auto b = line.find_first_not_of(" \t\r");
+            if (!marker && b != std::string::npos && line[b] != '#' && line[b] != '%') content = true;
+        }
+    }
     YAML::Node root;
     try {
         root = YAML::Load(text);
@@ -512,7 +528,7 @@ void Registry::load_yaml_text(const std::string& text, const std::string& name)
     walk(root, "", name);
 }
 
-void Registry::load_yaml_file(const std::string& path)
+std::string Registry::read_config_text(const std::string& path)
 {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
@@ -531,8 +547,10 @@ void Registry::load_yaml_file(const std::string& path)
     if (in.bad()) throw ConfigError(fmt::format("{}: error while reading config file", path));
     if (text.find('\0') != std::string::npos)
         throw ConfigError(fmt::format("{}: holds NUL bytes: not a YAML text file", path));
-    load_yaml_text(text, path);
+    return text;
 }
+
+void Registry::load_yaml_file(const std::string& path) { load_yaml_text(read_config_text(path), path); }
 
 std::string Registry::markdown_table() const
 {

@@ -139,6 +139,14 @@ public:
     void load_yaml_file(const std::string& path);
     void load_yaml_text(const std::string& text, const std::string& name);
 
+    // The text of a YAML file read in bounded memory (the rules of --config: not a
+    // directory, readable, at most max_config_bytes, no NUL bytes); ConfigError
+    // naming `path` otherwise.  For every YAML input, not only run configurations.
+    static std::string read_config_text(const std::string& path);
+    // yaml-cpp reads the first document and ignores the rest: a ConfigError naming
+    // `name` and the line where a second document starts.
+    static void check_single_document(const std::string& text, const std::string& name);
+
     const Param* find(const std::string& key) const;
     bool was_set(const std::string& key) const;
     const std::vector<std::unique_ptr<Param>>& params() const { return params_; }
