@@ -37,6 +37,10 @@ namespace sehdr::app {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Bounds of the option values (docs/reliability.md, "Limits").
+constexpr std::size_t kMaxExposures = 64;
+constexpr int kMaxMotionFrame = 1000000;
+constexpr int kMaxGrid = 24;
 
 struct Technique {
     std::string name;
@@ -213,14 +217,23 @@ int run_compare(const CompareArgs& args)
             cfg.scene.sequence.frame_period_s = cfg.core.sequencer.frame_period_s;
         source = stimuli::make_stimulus(cfg.scene, cfg.core.array.width, cfg.core.array.height);
         if (args.exposure_ratios.empty()) throw config::ConfigError("--exposure-ratios: give at least one ratio");
+        // Each ratio is a simulated capture (two with a moving scene): bounded.
+        if (args.exposure_ratios.size() > kMaxExposures)
+            throw config::ConfigError(fmt::format("--exposure-ratios: {} ratios; at most {} exposures in a burst",
+                                                  args.exposure_ratios.size(), kMaxExposures));
         for (double r : args.exposure_ratios)
             if (!(r > 0) || !std::isfinite(r))
                 throw config::ConfigError(fmt::format("--exposure-ratios: {} is not a positive ratio", r));
         if (!(args.display_gamma >= 0.1 && args.display_gamma <= 10))
             throw config::ConfigError(fmt::format("--display-gamma {} is outside [0.1, 10]", args.display_gamma));
         if (!(args.dual_ratio > 1)) throw config::ConfigError("--dual-ratio must be above 1");
-        if (args.motion_frame < 0) throw config::ConfigError("--motion-frame must be >= 0");
-        if (args.grid < 2) throw config::ConfigError("--grid needs at least 2 points");
+        if (args.motion_frame < 0 || args.motion_frame > kMaxMotionFrame)
+            throw config::ConfigError(
+                fmt::format("--motion-frame {}: must be a frame from 0 to {}", args.motion_frame, kMaxMotionFrame));
+        // Point k > 0 is T_max / 2^(grid-1-k), rounded to 1 us: beyond 24 points even
+        // the longest T_max (4 s) adds points that round to 0 again (each one a simulation).
+        if (args.grid < 2 || args.grid > kMaxGrid)
+            throw config::ConfigError(fmt::format("--grid {}: 2 to {} points", args.grid, kMaxGrid));
         if (!args.stack_dir.empty() &&
             !std::filesystem::exists(std::filesystem::path(args.stack_dir) / "exposures.txt"))
             throw config::ConfigError(fmt::format("--stack {}: no exposures.txt there", args.stack_dir));

@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <regex>
+#include <tuple>
 
 using namespace sehdr;
 using namespace sehdr::testing;
@@ -217,4 +218,29 @@ TEST_CASE("scene files in formats without a header check are held to the scene p
     CHECK_THAT(r.output, Catch::Contains("scene.file"));
     CHECK_THAT(r.output, Catch::Contains("33554432"));
     CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+}
+
+// Every fixed_best grid point, exposure ratio and motion frame of `sehdr compare`
+// is a simulation: the counts are bounded up front (a huge --grid ran for ever;
+// --motion-frame near INT_MAX overflowed the burst's frame numbers).
+TEST_CASE("compare: grid points, exposures and the motion frame are bounded up front", "[reliability][limits]")
+{
+    const auto dir = fresh_dir("compare-bounds");
+    std::string many_ratios = "1";
+    for (int i = 2; i <= 65; ++i) many_ratios += "," + std::to_string(i);
+    for (const auto& [opt, value, mention] : std::vector<std::tuple<std::string, std::string, std::string>>{
+             {"--grid", "25", "--grid 25: 2 to 24 points"},
+             {"--grid", "2147483647", "--grid 2147483647: 2 to 24 points"},
+             {"--motion-frame", "2147483647", "--motion-frame 2147483647: must be a frame from 0 to 1000000"},
+             {"--motion-frame", "-1", "--motion-frame -1"},
+             {"--exposure-ratios", many_ratios, "65 ratios; at most 64 exposures"},
+         }) {
+        const auto r = run_sehdr({"compare", "--quiet", opt, value, "--out", (dir / "o").string()});
+        INFO(opt << " " << value << ":\n" << r.output);
+        CHECK(r.exit_code == 2);
+        CHECK_THAT(r.output, Catch::Contains(mention));
+        CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+        CHECK_FALSE(fs::exists(dir / "o"));
+        CHECK(staging_leftovers(dir).empty());
+    }
 }
