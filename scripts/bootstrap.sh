@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # One-command set-up for a fresh Debian 12 machine (run as root), then one job:
 #   scripts/bootstrap.sh run    install, build, run the main job (embedded default) into out/
-#   scripts/bootstrap.sh test   install, build, run the whole test suite
-#   scripts/bootstrap.sh sanitize  install, then the reliability tests and the libFuzzer targets
-#                               under ASan + UBSan + LeakSanitizer (clang, build-asan/)
+#   scripts/bootstrap.sh test   install, build, run the whole test suite, then the whole suite
+#                               again under ASan + UBSan + LeakSanitizer (clang, build-asan/)
+#   scripts/bootstrap.sh sanitize  install, then only the sanitizer stage (build-asan/)
 # Idempotent: packages already present are not reinstalled, the build is incremental.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,17 +30,32 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc)
-if [ "$job" = sanitize ]; then
-  # The reliability tests and the bounded libFuzzer runs under ASan + UBSan + LeakSanitizer
-  # (clang, -O1; docs/reliability.md, "Fuzzing and sanitizers").
-  export CCACHE_BASEDIR="$PWD"
+# ccache for both builds (gcc in build/, clang in build-asan/): a rerun or a fresh
+# clone with a warm cache recompiles nothing.  Paths are hashed relative to the
+# checkout, so that clones in other places share the cache.
+export CCACHE_BASEDIR="$PWD"
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+
+# The whole ctest suite under ASan + UBSan + LeakSanitizer (clang, -O1, line
+# tables for the reports; docs/reliability.md, "Fuzzing and sanitizers"), with the
+# bounded libFuzzer runs; every test of the suite, with its normal workload.
+sanitizer_stage() {
+  local t0=$SECONDS
   cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DSEHDR_SANITIZE=address,undefined -DSEHDR_FUZZ=ON \
-    -DCMAKE_CXX_COMPILER_LAUNCHER=ccache >/dev/null
-  cmake --build build-asan -j"$jobs" --target sehdr test_reliability fuzz_config fuzz_scene_header fuzz_scene_file
-  exec bash scripts/sanitizers/ctest_asan.sh build-asan -R "^(test_reliability|fuzz):"
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DSEHDR_SANITIZE=address,undefined -DSEHDR_FUZZ=ON \
+    "${launcher[@]}" >/dev/null
+  cmake --build build-asan -j"$jobs"
+  local t1=$SECONDS
+  bash scripts/sanitizers/ctest_asan.sh build-asan
+  echo "bootstrap: sanitizer stage: build $((t1 - t0)) s, suite $((SECONDS - t1)) s" >&2
+}
+
+if [ "$job" = sanitize ]; then
+  sanitizer_stage
+  exit 0
 fi
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" >/dev/null
 cmake --build build -j"$jobs"
 
 if [ "$job" = run ]; then
@@ -48,4 +63,5 @@ if [ "$job" = run ]; then
   echo "bootstrap: outputs in out/ (start with out/index.md; waveforms: gtkwave -a waveforms/sehdr_default.gtkw out/sehdr.vcd)" >&2
 else
   ctest --test-dir build -j"$jobs" --output-on-failure
+  sanitizer_stage
 fi

@@ -17,6 +17,11 @@ endfunction()
 add_executable(sehdr-bench bench/bench_main.cpp)
 target_link_libraries(sehdr-bench PRIVATE benchmark::benchmark fmt::fmt)
 set_target_properties(sehdr-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# A sanitizer build runs the test suite; its timings mean nothing (build the
+# benchmarks there by name if wanted).
+if(SEHDR_SANITIZE)
+  set_target_properties(sehdr-bench PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
 
 # Every test area is a folder with its own CMakeLists.txt (sorted: a stable order).
 file(GLOB test_areas LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
