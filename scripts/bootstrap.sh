@@ -34,6 +34,7 @@ jobs=$(nproc)
 # clone with a warm cache recompiles nothing.  Paths are hashed relative to the
 # checkout, so that clones in other places share the cache.
 export CCACHE_BASEDIR="$PWD"
+export CCACHE_NOHASHDIR=1  # line tables would otherwise put the build directory in the key
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 

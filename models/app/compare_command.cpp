@@ -380,7 +380,7 @@ int run_compare(const CompareArgs& args)
                 tq.t_adj_s = t;
                 tq.frames_to_result = 1;
                 tq.motion_artefact = moving ? 0.0 : kNaN;  // one capture: nothing to ghost
-                grid.push_back({t, tq});
+                grid.emplace_back(t, tq);
             }
             if (wanted("global")) {
                 Technique g = grid.front().second;

@@ -33,7 +33,7 @@ public:
     // Probes from output.probes, or a dark, a mid and a bright pixel of frame 0
     // chosen as the paper's Figs. 2 and 3 show them (docs/models/system.md).
     void add_default_probes(const stimuli::StimulusSource& source, double t_max_s);
-    void trace(sc_core::sc_trace_file* tf) const;
+    void trace(sc_core::sc_trace_file* tf) const override;
 
 private:
     const FullConfig& cfg_;

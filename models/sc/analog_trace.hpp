@@ -48,7 +48,7 @@ public:
             sig_.write(v);
             return;
         }
-        const auto now = sc_core::sc_time_stamp();
+        const auto& now = sc_core::sc_time_stamp();
         if (!started_ || now != tick_) {
             prev_text_ = vcd_text(sig_.read());  // what the VCD holds from the last tick
             tick_ = now;

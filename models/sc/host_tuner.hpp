@@ -50,7 +50,7 @@ public:
 
     // Called for every frame after the decision (outputs, tests).
     std::function<void(const TunedFrame&, const cv::Mat& codes)> on_frame;
-    void trace(sc_core::sc_trace_file* tf) const;
+    void trace(sc_core::sc_trace_file* tf) const override;
     // Frames measured so far and the latest one.  No per-frame history is kept
     // (memory stays flat in the frame count): on_frame streams each record out.
     std::int64_t frames_tuned() const { return tuned_; }

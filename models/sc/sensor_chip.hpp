@@ -64,7 +64,7 @@ public:
     sensor_chip(sc_core::sc_module_name nm, const config::CoreConfig& cfg, const stimuli::StimulusSource& source);
 
     void add_probe(const std::string& name, int x, int y);
-    void trace(sc_core::sc_trace_file* tf) const;
+    void trace(sc_core::sc_trace_file* tf) const override;
 
     std::function<void(const AnalogFrame&)> on_analog_frame;
     // Noise and mismatch of each frame (models/noise); unset = the ideal closed form.

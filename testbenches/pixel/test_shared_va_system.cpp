@@ -64,7 +64,7 @@ TEST_CASE("shared Va k = 4 with 50 us pulses on 30 x 19 equals the block closed 
     cfg.core.switches.pulse_width_s = 50e-6;
     const auto I = random_plane(30, 19, 1e-13, 3.0, 2);
     const auto run = run_system(cfg, I, 1);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE_FALSE(run.frames.empty());
     const auto cf = closed_form_for(cfg, I, 2.1e-3);
     CHECK(max_abs_diff(run.frames[0].vpx_v, cf.vpx_v) <= 1e-9);
     CHECK(max_abs_diff(run.frames[0].q_s, cf.q_s) <= 1e-12);
@@ -77,7 +77,7 @@ TEST_CASE("shared Va, T_adj = 0 is global adaptation: every pixel integrates unt
     const auto cfg = shared_config(W, H, k, 0.0);
     const auto I = random_plane(W, H, 3e-13, 1.0, 7);
     const auto run = run_system(cfg, I, 1);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE_FALSE(run.frames.empty());
     // Mean slew of the node grid (equal C_a per node): the mean of the block means / (m C_a).
     const int nw = (W + k - 1) / k, nh = (H + k - 1) / k;
     double mean_i = 0;
@@ -97,7 +97,7 @@ TEST_CASE("shared Va, T_adj >= T_max is local per block: each block stops when i
     const auto cfg = shared_config(W, H, k, 0.2);      // > t_max = 0.1 s: no pulse
     const auto I = random_plane(W, H, 1e-15, 3.0, 8);  // some blocks stop before T_max, some do not
     const auto run = run_system(cfg, I, 1);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE_FALSE(run.frames.empty());
     const auto& p = cfg.core.pixel;
     int stopped = 0;
     for (int y = 0; y < H; ++y)
@@ -124,7 +124,7 @@ TEST_CASE("shared Va with finite-RC switches on the block grid: a complete pulse
     cfg.core.output.vcd_samples_per_frame = 0;
     const auto I = random_plane(23, 15, 1e-13, 2.0, 9);
     const auto run = run_system(cfg, I, 1);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE_FALSE(run.frames.empty());
     auto ideal = cfg;
     ideal.core.switches.model = switches::Kind::ideal;
     const auto cf = closed_form_for(ideal, I, 1.7e-3);
@@ -150,7 +150,7 @@ TEST_CASE("shared Va k = 3 with C_a mismatch through the system: one C_a per blo
     auto I = random_plane(W, H, 5e-15, 2.5, 12);
     I(18, 30) = I(19, 30) = 1e-12;  // the partial block crosses early
     const auto run = run_system(cfg, I, 1, "sehdr_test_shared_va_probes", {{30, 18}, {30, 19}, {4, 4}});
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE_FALSE(run.frames.empty());
     // The system draws C_a on the node grid (the same plane the RC solver would see).
     const auto c_a = rc::make_c_a_plane(NW, NH, cfg.core.pixel.c_a_f, 0.05, cfg.rc.mismatch.seed);
     const auto& p = cfg.core.pixel;

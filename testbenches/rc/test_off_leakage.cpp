@@ -180,7 +180,7 @@ TEST_CASE("Finite R_off agrees with a fine-step integration within the reported 
             const auto rep = sol.advance(planes_of(s), in, kStretches);
             const cv::Mat_<double> c(h, w, kC);
             const auto ref = fine_reference(
-                s0, c, [&](int, int, int, int) { return 1.0 / r_off; }, kStretches, hyst, 0.0, 2e-7);
+                s0, c, [g_off = 1.0 / r_off](int, int, int, int) { return g_off; }, kStretches, hyst, 0.0, 2e-7);
             // Euler's own error at dt = 0.2 µs: well below 1 µV here.
             const double dva = max_abs_diff(s.va, ref.va);
             CHECK(dva <= rep.va_bound_v + 1e-6);

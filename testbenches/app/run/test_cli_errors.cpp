@@ -186,3 +186,19 @@ TEST_CASE("characterize: an unknown preset and a bad key are refused with nothin
     CHECK_THAT(r.output, Catch::Contains("noise.temperature"));
     CHECK_FALSE(dir_has_files(dir / "b"));
 }
+
+TEST_CASE("CLI warning: a finite switches.r_off says what the probe traces between pulses are", "[cli]")
+{
+    const auto dir = scratch_dir("cli-r-off-warning");
+    const auto cfg = dir / "config.yaml";
+    write_text(cfg, small);
+    const auto leaky = run_cli("run --quiet --config " + cfg.string() + " --out " + (dir / "leaky").string() +
+                               " --set switches.r_off=1e14");
+    INFO(leaky.output);
+    CHECK(leaky.exit_code == 0);
+    CHECK_THAT(leaky.output, Catch::Contains("switches.r_off is finite: probe traces (VCD) between GL_EN pulses"));
+    const auto ideal = run_cli("run --quiet --config " + cfg.string() + " --out " + (dir / "ideal").string());
+    INFO(ideal.output);
+    CHECK(ideal.exit_code == 0);
+    CHECK_THAT(ideal.output, !Catch::Contains("switches.r_off"));
+}
