@@ -15,57 +15,76 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The helpers below evaluate every case and select (no data-dependent branch:
+// the clipped, unclipped, rising and held nodes of a row are interleaved at
+// random, so branches mispredict).  Each case's value is the same expression
+// as a branchy evaluation would compute, so the selection is bit-identical to
+// it; the unused cases may be inf or NaN (divisions by σ ≤ 0, 0/0), never
+// selected.
+
 // Time average over [0, h] of the clipped ramp v(t) = max(v0 − σ·t, floor)
-// (σ ≤ 0: rising, never clipped).
+// (σ ≤ 0: rising, never clipped).  t_hit = (v0 − floor)/σ.
+inline double ramp_avg(double v0, double sigma, double h, double floor_v, double t_hit)
+{
+    const double lin_avg = v0 - 0.5 * sigma * h;
+    const double clip_avg = (0.5 * (v0 + floor_v) * t_hit + floor_v * (h - t_hit)) / h;
+    const bool rising = !(sigma > 0.0), held = !(v0 > floor_v), unclipped = v0 - sigma * h >= floor_v;
+    const double falling = held ? floor_v : unclipped ? lin_avg : clip_avg;
+    return rising ? lin_avg : falling;
+}
+
 inline double ramp_avg(double v0, double sigma, double h, double floor_v)
 {
-    if (!(sigma > 0.0)) return v0 - 0.5 * sigma * h;
-    if (!(v0 > floor_v)) return floor_v;
-    if (v0 - sigma * h >= floor_v) return v0 - 0.5 * sigma * h;  // not clipped within h (no division)
-    const double t_hit = (v0 - floor_v) / sigma;
-    return (0.5 * (v0 + floor_v) * t_hit + floor_v * (h - t_hit)) / h;
+    return ramp_avg(v0, sigma, h, floor_v, (v0 - floor_v) / sigma);
+}
+
+// ∫_0^T |linear − c| for the linear function going from a to b over T.
+inline double lin_abs_integral(double a, double b, double T)
+{
+    const double same = 0.5 * T * std::abs(a + b);
+    const double cross = 0.5 * T * (a * a + b * b) / std::abs(a - b);
+    return ((a >= 0) == (b >= 0)) ? same : cross;
 }
 
 // ∫_0^h |v(t) − c| dt for the same clipped ramp.
-inline double ramp_abs_dev_integral(double v0, double sigma, double h, double floor_v, double c)
+inline double ramp_abs_dev_integral(double v0, double sigma, double h, double floor_v, double c, double t_hit_raw)
 {
-    // |linear − c| from a to b over T.
-    auto lin = [](double a, double b, double T) {
-        if ((a >= 0) == (b >= 0)) return 0.5 * T * std::abs(a + b);
-        return 0.5 * T * (a * a + b * b) / std::abs(a - b);
-    };
-    if (!(sigma > 0.0)) return lin(v0 - c, v0 - sigma * h - c, h);
-    if (!(v0 > floor_v)) return h * std::abs(floor_v - c);
-    if (v0 - sigma * h >= floor_v) return lin(v0 - c, v0 - sigma * h - c, h);  // not clipped within h
-    const double t_hit = std::min((v0 - floor_v) / sigma, h);
-    return lin(v0 - c, v0 - sigma * t_hit - c, t_hit) + (h - t_hit) * std::abs(floor_v - c);
+    const double free_ = lin_abs_integral(v0 - c, v0 - sigma * h - c, h);
+    const double t_hit = std::min(t_hit_raw, h);
+    const double clip = lin_abs_integral(v0 - c, v0 - sigma * t_hit - c, t_hit) + (h - t_hit) * std::abs(floor_v - c);
+    const double held = h * std::abs(floor_v - c);
+    const bool rising = !(sigma > 0.0), at_rail = !(v0 > floor_v), unclipped = v0 - sigma * h >= floor_v;
+    const double falling = at_rail ? held : unclipped ? free_ : clip;
+    return rising ? free_ : falling;
 }
 
-// One buffer over a ramp of constant slew σ (falling for σ > 0, rising
-// otherwise), clipped at the floor when falling.
-inline kernels::SegmentStep step_ramp(bool on, double v0, double sigma, double h, double win,
-                                      const kernels::Thresholds& th, double floor_v)
+// One buffer over a ramp of constant slew σ (falling for σ ≥ 0, rising
+// otherwise), clipped at the floor when falling.  Falling: step_segment
+// (kernels/pixel_model.hpp), which an on buffer whose ramp stays above the
+// fall point over the whole sub-step leaves on for the whole window; rising:
+// off → on once the input rises strictly above rise_v.
+struct RampStep {
+    double on_time_s, v_after;
+    bool on_after;
+};
+inline RampStep step_ramp(bool on, double v0, double sigma, double h, double win, const kernels::Thresholds& th,
+                          double floor_v)
 {
-    if (sigma >= 0.0) {
-        // Falling: step_segment, without its division where the ramp stays above the
-        // fall point over the whole sub-step (the common case of an on buffer).
-        const double lin = v0 - sigma * h;
-        if (!on || !(lin < th.fall_v)) return {on ? std::max(win, 0.0) : 0.0, on, std::max(lin, floor_v)};
-        return kernels::step_segment(on, v0, sigma, h, win, th, floor_v);
-    }
-    kernels::SegmentStep r{0.0, on, v0 - sigma * h};
     const double w = std::max(win, 0.0);
-    if (on) {
-        r.on_time_s = std::min(h, w);
-    } else {
-        // off -> on once the input rises strictly above rise_v.
-        const double tr = v0 > th.rise_v ? 0.0 : (th.rise_v - v0) / (-sigma);
-        if (tr < h) {
-            r.on_after = true;
-            r.on_time_s = std::max(std::min(h, w) - tr, 0.0);
-        }
-    }
-    return r;
+    const double lin = v0 - sigma * h;
+    // Falling.
+    const bool crosses = on && lin < th.fall_v;
+    const double tc = (!(th.fall_v > floor_v) || !(sigma > 0.0)) ? kInf : std::max((v0 - th.fall_v) / sigma, 0.0);
+    const double ton_fall = crosses ? std::min(tc, w) : (on ? w : 0.0);
+    const bool on_fall = crosses ? !(tc < h) : on;
+    const double v_fall = std::max(lin, floor_v);
+    // Rising.
+    const double tr = v0 > th.rise_v ? 0.0 : (th.rise_v - v0) / (-sigma);
+    const bool rises = tr < h;
+    const double ton_rise = on ? std::min(h, w) : (rises ? std::max(std::min(h, w) - tr, 0.0) : 0.0);
+    const bool on_rise = on || rises;
+    const bool falling = sigma >= 0.0;
+    return {falling ? ton_fall : ton_rise, falling ? v_fall : lin, falling ? on_fall : on_rise};
 }
 
 }  // namespace
@@ -278,10 +297,8 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
             const double* ap = a[y];
             double* v0 = v0_[y];
             double* ws = wstar_[y];
-            for (int x = 0; x < W; ++x) {
-                v0[x] = vp[x];
-                ws[x] = ramp_avg(vp[x], g * ap[x] - d[x], h, fl);
-            }
+            std::copy(vp, vp + W, v0);
+            for (int x = 0; x < W; ++x) ws[x] = ramp_avg(vp[x], g * ap[x] - d[x], h, fl);
         }
     });
 
@@ -305,25 +322,32 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
             double* up = u_[y];
             double* iup = iu_[y];
             const double* cp = net_.c_a_plane.empty() ? nullptr : net_.c_a_plane[y];
+            // Sums in local accumulators (in x order, as before): through pt they
+            // would be stored and reloaded every node (the planes may alias).
+            double photo = pt.photo, clipped = pt.clipped;
             for (int x = 0; x < W; ++x) {
                 const kernels::Thresholds th = vthp ? kernels::make_thresholds(vthp[x], in.hysteresis_v) : th_u;
                 const double v0 = v0p[x];
                 const double sigma = g * ap[x] - d[x];
-                const kernels::SegmentStep r = step_ramp(onp[x] != 0, v0, sigma, h, s.win, th, fl);
+                const RampStep r = step_ramp(onp[x] != 0, v0, sigma, h, s.win, th, fl);
                 const double ton = in.force_on ? s.win : r.on_time_s;
                 qp[x] += g * ton;
                 if (tp) tp[x] += ton;
                 const double c = cp ? cp[x] : net_.c_a_f;
-                pt.photo += c * g * ap[x] * h;
+                photo += c * g * ap[x] * h;
                 const double lin = v0 - sigma * h;
-                if (lin < fl) pt.clipped += c * (fl - lin);
+                const double clipped_more = clipped + c * (fl - lin);
+                clipped = lin < fl ? clipped_more : clipped;
                 onp[x] = r.on_after ? 1 : 0;
                 vp[x] = r.v_after;
                 sg[x] = sigma;
-                wd[x] = ramp_avg(v0, sigma, h, fl) - ws[x];
-                up[x] = std::max(std::abs(v0 - ws[x]), std::abs(r.v_after - ws[x]));
-                iup[x] = ramp_abs_dev_integral(v0, sigma, h, fl, ws[x]);
+                const double wsx = ws[x], t_hit = (v0 - fl) / sigma;
+                wd[x] = ramp_avg(v0, sigma, h, fl, t_hit) - wsx;
+                up[x] = std::max(std::abs(v0 - wsx), std::abs(r.v_after - wsx));
+                iup[x] = ramp_abs_dev_integral(v0, sigma, h, fl, wsx, t_hit);
             }
+            pt.photo = photo;
+            pt.clipped = clipped;
         }
     });
 
@@ -397,20 +421,16 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 // order in ∫|r_i|.  The rest: the signed Duhamel term.
                 const double lin = v0 - sg[x] * h;
                 const bool falls = sg[x] - rs[x] - 2.0 * kap * e_prov > 0.0;
-                double contrib;
-                if (!(v1 > fl) && falls)
-                    contrib = std::max(0.0, qq[x] + loc2 - (fl - lin));
-                else if (!(std::min(v0, v1) - (e0 + qq[x] + loc2 + third) > fl)) {
-                    if (falls)
-                        // The model stays above the rail: either the exact node does
-                        // too (signed Duhamel term) or it reached the rail and stays
-                        // there (|e_i(t1)| = v1 − VL_a).
-                        contrib = std::max(h * std::abs(d[x]) + loc2, v1 - fl - e0 - third);
-                    else
-                        contrib = qq[x] + loc2;
-                } else {
-                    contrib = h * std::abs(d[x]) + loc2;
-                }
+                const double c_held = std::max(0.0, qq[x] + loc2 - (fl - lin));
+                // The model stays above the rail: either the exact node does too
+                // (signed Duhamel term) or it reached the rail and stays there
+                // (|e_i(t1)| = v1 − VL_a).
+                const double c_signed = h * std::abs(d[x]) + loc2;
+                const double c_kept = std::max(c_signed, v1 - fl - e0 - third);
+                const double c_first = qq[x] + loc2;
+                const bool held = !(v1 > fl) && falls;
+                const bool may_touch = !(std::min(v0, v1) - (e0 + qq[x] + loc2 + third) > fl);
+                const double contrib = held ? c_held : may_touch ? (falls ? c_kept : c_first) : c_signed;
                 lm = std::max(lm, contrib);
                 if (!qbound) continue;
                 // Buffer on-time: within the sub-step the exact node lies within
@@ -419,15 +439,14 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 const double delta = e0 + (qq[x] + loc2) + third;
                 const double lo = std::min(v0, v1) - delta, hi = std::max(v0, v1) + delta;
                 const bool near = (lo <= th.fall_v && th.fall_v <= hi) || (lo <= th.rise_v && th.rise_v <= hi);
-                if (amb[x]) {
-                    qe[x] += g * s.win;
-                } else if (near) {
-                    const double sgm = std::abs(sg[x]);
-                    qe[x] += g * (sgm > 0 ? std::min(s.win, 2.0 * delta / sgm * (th.fall_v == th.rise_v ? 1.0 : 2.0))
-                                          : s.win);
-                }
+                const double sgm = std::abs(sg[x]);
+                const double t_near =
+                    sgm > 0 ? std::min(s.win, 2.0 * delta / sgm * (th.fall_v == th.rise_v ? 1.0 : 2.0)) : s.win;
+                const bool was_amb = amb[x] != 0;
+                const double qe_amb = qe[x] + g * s.win, qe_near = qe[x] + g * t_near;
+                qe[x] = was_amb ? qe_amb : near ? qe_near : qe[x];
                 const bool in_band = v1 >= th.fall_v - delta && v1 <= th.rise_v + delta;
-                amb[x] = ((amb[x] || near) && in_band) ? 1 : 0;
+                amb[x] = ((was_amb || near) && in_band) ? 1 : 0;
             }
             pt.local_max = lm;
         }
