@@ -15,76 +15,57 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The helpers below evaluate every case and select (no data-dependent branch:
-// the clipped, unclipped, rising and held nodes of a row are interleaved at
-// random, so branches mispredict).  Each case's value is the same expression
-// as a branchy evaluation would compute, so the selection is bit-identical to
-// it; the unused cases may be inf or NaN (divisions by σ ≤ 0, 0/0), never
-// selected.
-
 // Time average over [0, h] of the clipped ramp v(t) = max(v0 − σ·t, floor)
-// (σ ≤ 0: rising, never clipped).  t_hit = (v0 − floor)/σ.
-inline double ramp_avg(double v0, double sigma, double h, double floor_v, double t_hit)
-{
-    const double lin_avg = v0 - 0.5 * sigma * h;
-    const double clip_avg = (0.5 * (v0 + floor_v) * t_hit + floor_v * (h - t_hit)) / h;
-    const bool rising = !(sigma > 0.0), held = !(v0 > floor_v), unclipped = v0 - sigma * h >= floor_v;
-    const double falling = held ? floor_v : unclipped ? lin_avg : clip_avg;
-    return rising ? lin_avg : falling;
-}
-
+// (σ ≤ 0: rising, never clipped).
 inline double ramp_avg(double v0, double sigma, double h, double floor_v)
 {
-    return ramp_avg(v0, sigma, h, floor_v, (v0 - floor_v) / sigma);
-}
-
-// ∫_0^T |linear − c| for the linear function going from a to b over T.
-inline double lin_abs_integral(double a, double b, double T)
-{
-    const double same = 0.5 * T * std::abs(a + b);
-    const double cross = 0.5 * T * (a * a + b * b) / std::abs(a - b);
-    return ((a >= 0) == (b >= 0)) ? same : cross;
+    if (!(sigma > 0.0)) return v0 - 0.5 * sigma * h;
+    if (!(v0 > floor_v)) return floor_v;
+    if (v0 - sigma * h >= floor_v) return v0 - 0.5 * sigma * h;  // not clipped within h (no division)
+    const double t_hit = (v0 - floor_v) / sigma;
+    return (0.5 * (v0 + floor_v) * t_hit + floor_v * (h - t_hit)) / h;
 }
 
 // ∫_0^h |v(t) − c| dt for the same clipped ramp.
-inline double ramp_abs_dev_integral(double v0, double sigma, double h, double floor_v, double c, double t_hit_raw)
+inline double ramp_abs_dev_integral(double v0, double sigma, double h, double floor_v, double c)
 {
-    const double free_ = lin_abs_integral(v0 - c, v0 - sigma * h - c, h);
-    const double t_hit = std::min(t_hit_raw, h);
-    const double clip = lin_abs_integral(v0 - c, v0 - sigma * t_hit - c, t_hit) + (h - t_hit) * std::abs(floor_v - c);
-    const double held = h * std::abs(floor_v - c);
-    const bool rising = !(sigma > 0.0), at_rail = !(v0 > floor_v), unclipped = v0 - sigma * h >= floor_v;
-    const double falling = at_rail ? held : unclipped ? free_ : clip;
-    return rising ? free_ : falling;
+    // |linear − c| from a to b over T.
+    auto lin = [](double a, double b, double T) {
+        if ((a >= 0) == (b >= 0)) return 0.5 * T * std::abs(a + b);
+        return 0.5 * T * (a * a + b * b) / std::abs(a - b);
+    };
+    if (!(sigma > 0.0)) return lin(v0 - c, v0 - sigma * h - c, h);
+    if (!(v0 > floor_v)) return h * std::abs(floor_v - c);
+    if (v0 - sigma * h >= floor_v) return lin(v0 - c, v0 - sigma * h - c, h);  // not clipped within h
+    const double t_hit = std::min((v0 - floor_v) / sigma, h);
+    return lin(v0 - c, v0 - sigma * t_hit - c, t_hit) + (h - t_hit) * std::abs(floor_v - c);
 }
 
-// One buffer over a ramp of constant slew σ (falling for σ ≥ 0, rising
-// otherwise), clipped at the floor when falling.  Falling: step_segment
-// (kernels/pixel_model.hpp), which an on buffer whose ramp stays above the
-// fall point over the whole sub-step leaves on for the whole window; rising:
-// off → on once the input rises strictly above rise_v.
-struct RampStep {
-    double on_time_s, v_after;
-    bool on_after;
-};
-inline RampStep step_ramp(bool on, double v0, double sigma, double h, double win, const kernels::Thresholds& th,
-                          double floor_v)
+// One buffer over a ramp of constant slew σ (falling for σ > 0, rising
+// otherwise), clipped at the floor when falling.
+inline kernels::SegmentStep step_ramp(bool on, double v0, double sigma, double h, double win,
+                                      const kernels::Thresholds& th, double floor_v)
 {
+    if (sigma >= 0.0) {
+        // Falling: step_segment, without its division where the ramp stays above the
+        // fall point over the whole sub-step (the common case of an on buffer).
+        const double lin = v0 - sigma * h;
+        if (!on || !(lin < th.fall_v)) return {on ? std::max(win, 0.0) : 0.0, on, std::max(lin, floor_v)};
+        return kernels::step_segment(on, v0, sigma, h, win, th, floor_v);
+    }
+    kernels::SegmentStep r{0.0, on, v0 - sigma * h};
     const double w = std::max(win, 0.0);
-    const double lin = v0 - sigma * h;
-    // Falling.
-    const bool crosses = on && lin < th.fall_v;
-    const double tc = (!(th.fall_v > floor_v) || !(sigma > 0.0)) ? kInf : std::max((v0 - th.fall_v) / sigma, 0.0);
-    const double ton_fall = crosses ? std::min(tc, w) : (on ? w : 0.0);
-    const bool on_fall = crosses ? !(tc < h) : on;
-    const double v_fall = std::max(lin, floor_v);
-    // Rising.
-    const double tr = v0 > th.rise_v ? 0.0 : (th.rise_v - v0) / (-sigma);
-    const bool rises = tr < h;
-    const double ton_rise = on ? std::min(h, w) : (rises ? std::max(std::min(h, w) - tr, 0.0) : 0.0);
-    const bool on_rise = on || rises;
-    const bool falling = sigma >= 0.0;
-    return {falling ? ton_fall : ton_rise, falling ? v_fall : lin, falling ? on_fall : on_rise};
+    if (on) {
+        r.on_time_s = std::min(h, w);
+    } else {
+        // off -> on once the input rises strictly above rise_v.
+        const double tr = v0 > th.rise_v ? 0.0 : (th.rise_v - v0) / (-sigma);
+        if (tr < h) {
+            r.on_after = true;
+            r.on_time_s = std::max(std::min(h, w) - tr, 0.0);
+        }
+    }
+    return r;
 }
 
 }  // namespace
@@ -223,11 +204,14 @@ void OffLeakageSolver::for_blocks(Body body) const
 
 void OffLeakageSolver::inflow_row(const cv::Mat_<double>& v, int y, double* o) const
 {
+    const int H = net_.height;
+    inflow_row(y > 0 ? v[y - 1] : nullptr, v[y], y + 1 < H ? v[y + 1] : nullptr, y, o);
+}
+
+void OffLeakageSolver::inflow_row(const double* up, const double* r, const double* dn, int y, double* o) const
+{
     // Σ_j G_ij (v_j − v_i) / C_i (V/s), terms in the order left, right, up, down.
-    const int W = net_.width, H = net_.height;
-    const double* r = v[y];
-    const double* up = y > 0 ? v[y - 1] : nullptr;
-    const double* dn = y + 1 < H ? v[y + 1] : nullptr;
+    const int W = net_.width;
     if (!uniform_) {
         for (int x = 0; x < W; ++x) {
             const double vi = r[x];
@@ -283,68 +267,73 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
     cv::Mat_<double>& va = *P.va_v;
     const cv::Mat_<double>& a = *in.slew_v_per_s;
     const double e0 = e_bound_v_;
-    for (cv::Mat_<double>* m : {&v0_, &d_, &wstar_, &wbar_, &u_, &iu_, &q_, &sig_, &rsup_}) m->create(H, W);
+    for (cv::Mat_<double>* m : {&v1_, &d_, &wstar_, &wbar_, &u_, &iu_, &q_, &sig_, &rsup_}) m->create(H, W);
     const int nb = (H + kernels::kRowsPerBlock - 1) / kernels::kRowsPerBlock;
     part_.assign(std::size_t(nb), Part{});
     auto& part = part_;
 
-    // 1. Predictor: own clipped ramp at the inflow of the sub-step start.
-    for_blocks([&](int, int r0, int r1) {
-        for (int y = r0; y < r1; ++y) {
-            double* d = d_[y];
-            inflow_row(va, y, d);
-            const double* vp = va[y];
-            const double* ap = a[y];
-            double* v0 = v0_[y];
-            double* ws = wstar_[y];
-            std::copy(vp, vp + W, v0);
-            for (int x = 0; x < W; ++x) ws[x] = ramp_avg(vp[x], g * ap[x] - d[x], h, fl);
-        }
-    });
-
+    // 1.+2. in one sweep per row block.  1. Predictor: own clipped ramp at the
+    // inflow of the sub-step start, for the block's rows and, into the block's
+    // own halo rows, for the row above and below it (recomputed, identical to
+    // what the neighbouring block computes): the corrector's stencil then
+    // never waits for another block.  The new Va goes to v1_ (the predictors
+    // of other blocks still read the old one); sweep 4 copies it back.
+    halo_.resize(std::size_t(nb) * 3 * std::size_t(W));
+    auto predict_row = [&](int y, double* ws, double* dtmp) {
+        inflow_row(va, y, dtmp);
+        const double* vp = va[y];
+        const double* ap = a[y];
+        for (int x = 0; x < W; ++x) ws[x] = ramp_avg(vp[x], g * ap[x] - dtmp[x], h, fl);
+    };
     // 2. Corrector: inflow on the averages, exact ramp per node.  wbar_ <- W̄ − W̄*.
     const kernels::Thresholds th_u = kernels::make_thresholds(in.vth_uniform_v, in.hysteresis_v);
     for_blocks([&](int b, int r0, int r1) {
         Part& pt = part[std::size_t(b)];
+        double* ws_up = &halo_[std::size_t(b) * 3 * std::size_t(W)];
+        double* ws_dn = ws_up + W;
+        double* dtmp = ws_dn + W;
+        for (int y = r0; y < r1; ++y) predict_row(y, wstar_[y], d_[y]);
+        if (r0 > 0) predict_row(r0 - 1, ws_up, dtmp);
+        if (r1 < H) predict_row(r1, ws_dn, dtmp);
         for (int y = r0; y < r1; ++y) {
             double* d = d_[y];
-            inflow_row(wstar_, y, d);
-            double* vp = va[y];
+            const double* wup = y == 0 ? nullptr : y == r0 ? ws_up : wstar_[y - 1];
+            const double* wdn = y + 1 == H ? nullptr : y + 1 == r1 ? ws_dn : wstar_[y + 1];
+            inflow_row(wup, wstar_[y], wdn, y, d);
+            double* vp = v1_[y];
             std::uint8_t* onp = (*P.on)[y];
             double* qp = (*P.q_s)[y];
             double* tp = P.tint_s ? (*P.tint_s)[y] : nullptr;
             const double* vthp = in.vth_v ? (*in.vth_v)[y] : nullptr;
             const double* ap = a[y];
-            const double* v0p = v0_[y];
+            const double* v0p = va[y];
             const double* ws = wstar_[y];
             double* sg = sig_[y];
             double* wd = wbar_[y];
             double* up = u_[y];
             double* iup = iu_[y];
             const double* cp = net_.c_a_plane.empty() ? nullptr : net_.c_a_plane[y];
-            // Sums in local accumulators (in x order, as before): through pt they
-            // would be stored and reloaded every node (the planes may alias).
+            // The charge sums in locals (in x order): through pt they would be
+            // stored and reloaded every node (the planes may alias).
             double photo = pt.photo, clipped = pt.clipped;
             for (int x = 0; x < W; ++x) {
                 const kernels::Thresholds th = vthp ? kernels::make_thresholds(vthp[x], in.hysteresis_v) : th_u;
                 const double v0 = v0p[x];
                 const double sigma = g * ap[x] - d[x];
-                const RampStep r = step_ramp(onp[x] != 0, v0, sigma, h, s.win, th, fl);
+                const kernels::SegmentStep r = step_ramp(onp[x] != 0, v0, sigma, h, s.win, th, fl);
                 const double ton = in.force_on ? s.win : r.on_time_s;
                 qp[x] += g * ton;
                 if (tp) tp[x] += ton;
                 const double c = cp ? cp[x] : net_.c_a_f;
                 photo += c * g * ap[x] * h;
                 const double lin = v0 - sigma * h;
-                const double clipped_more = clipped + c * (fl - lin);
-                clipped = lin < fl ? clipped_more : clipped;
+                if (lin < fl) clipped += c * (fl - lin);
                 onp[x] = r.on_after ? 1 : 0;
                 vp[x] = r.v_after;
                 sg[x] = sigma;
-                const double wsx = ws[x], t_hit = (v0 - fl) / sigma;
-                wd[x] = ramp_avg(v0, sigma, h, fl, t_hit) - wsx;
-                up[x] = std::max(std::abs(v0 - wsx), std::abs(r.v_after - wsx));
-                iup[x] = ramp_abs_dev_integral(v0, sigma, h, fl, wsx, t_hit);
+                wd[x] = ramp_avg(v0, sigma, h, fl) - ws[x];
+                up[x] = std::max(std::abs(v0 - ws[x]), std::abs(r.v_after - ws[x]));
+                iup[x] = ramp_abs_dev_integral(v0, sigma, h, fl, ws[x]);
             }
             pt.photo = photo;
             pt.clipped = clipped;
@@ -394,8 +383,8 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
             const double* qu = y > 0 ? q_[y - 1] : nullptr;
             const double* qd = y + 1 < H ? q_[y + 1] : nullptr;
             const double* kp = kappa_i_[y];
-            const double* v0p = v0_[y];
-            const double* v1p = va[y];
+            double* v0p = va[y];  // old Va; replaced by the new one after the row
+            const double* v1p = v1_[y];
             const double* sg = sig_[y];
             const double* rs = rsup_[y];
             const double* d = d_[y];
@@ -421,16 +410,20 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 // order in ∫|r_i|.  The rest: the signed Duhamel term.
                 const double lin = v0 - sg[x] * h;
                 const bool falls = sg[x] - rs[x] - 2.0 * kap * e_prov > 0.0;
-                const double c_held = std::max(0.0, qq[x] + loc2 - (fl - lin));
-                // The model stays above the rail: either the exact node does too
-                // (signed Duhamel term) or it reached the rail and stays there
-                // (|e_i(t1)| = v1 − VL_a).
-                const double c_signed = h * std::abs(d[x]) + loc2;
-                const double c_kept = std::max(c_signed, v1 - fl - e0 - third);
-                const double c_first = qq[x] + loc2;
-                const bool held = !(v1 > fl) && falls;
-                const bool may_touch = !(std::min(v0, v1) - (e0 + qq[x] + loc2 + third) > fl);
-                const double contrib = held ? c_held : may_touch ? (falls ? c_kept : c_first) : c_signed;
+                double contrib;
+                if (!(v1 > fl) && falls)
+                    contrib = std::max(0.0, qq[x] + loc2 - (fl - lin));
+                else if (!(std::min(v0, v1) - (e0 + qq[x] + loc2 + third) > fl)) {
+                    if (falls)
+                        // The model stays above the rail: either the exact node does
+                        // too (signed Duhamel term) or it reached the rail and stays
+                        // there (|e_i(t1)| = v1 − VL_a).
+                        contrib = std::max(h * std::abs(d[x]) + loc2, v1 - fl - e0 - third);
+                    else
+                        contrib = qq[x] + loc2;
+                } else {
+                    contrib = h * std::abs(d[x]) + loc2;
+                }
                 lm = std::max(lm, contrib);
                 if (!qbound) continue;
                 // Buffer on-time: within the sub-step the exact node lies within
@@ -439,16 +432,18 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 const double delta = e0 + (qq[x] + loc2) + third;
                 const double lo = std::min(v0, v1) - delta, hi = std::max(v0, v1) + delta;
                 const bool near = (lo <= th.fall_v && th.fall_v <= hi) || (lo <= th.rise_v && th.rise_v <= hi);
-                const double sgm = std::abs(sg[x]);
-                const double t_near =
-                    sgm > 0 ? std::min(s.win, 2.0 * delta / sgm * (th.fall_v == th.rise_v ? 1.0 : 2.0)) : s.win;
-                const bool was_amb = amb[x] != 0;
-                const double qe_amb = qe[x] + g * s.win, qe_near = qe[x] + g * t_near;
-                qe[x] = was_amb ? qe_amb : near ? qe_near : qe[x];
+                if (amb[x]) {
+                    qe[x] += g * s.win;
+                } else if (near) {
+                    const double sgm = std::abs(sg[x]);
+                    qe[x] += g * (sgm > 0 ? std::min(s.win, 2.0 * delta / sgm * (th.fall_v == th.rise_v ? 1.0 : 2.0))
+                                          : s.win);
+                }
                 const bool in_band = v1 >= th.fall_v - delta && v1 <= th.rise_v + delta;
-                amb[x] = ((was_amb || near) && in_band) ? 1 : 0;
+                amb[x] = ((amb[x] || near) && in_band) ? 1 : 0;
             }
             pt.local_max = lm;
+            std::copy(v1p, v1p + W, v0p);
         }
     });
     double local_max = 0;

@@ -137,6 +137,8 @@ private:
     void for_blocks(Body body) const;
     // Row y of Σ_j G_ij (v_j − v_i) / C_i (V/s) into o (W values).
     void inflow_row(const cv::Mat_<double>& v, int y, double* o) const;
+    // The same from the rows above (nullptr on the first row), at and below (nullptr on the last).
+    void inflow_row(const double* up, const double* r, const double* dn, int y, double* o) const;
     void uncoupled(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep);
     double g_right(int y, int x) const;  // between (x,y) and (x+1,y)
     double g_down(int y, int x) const;   // between (x,y) and (x,y+1)
@@ -150,11 +152,12 @@ private:
     double e_bound_v_ = 0;
     cv::Mat_<double> kappa_i_;  // Σ_j G_ij / C_i per node (1/s)
     bool uniform_ = true;       // uniform G and C_a: the vectorised stencil
-    cv::Mat_<double> v0_, d_, wstar_, wbar_, u_, iu_, q_, sig_, rsup_;
+    cv::Mat_<double> v1_, d_, wstar_, wbar_, u_, iu_, q_, sig_, rsup_;
     struct Part {
         double photo = 0, clipped = 0, r_max = 0, local_max = 0;
     };
-    std::vector<Part> part_;  // per row block
+    std::vector<Part> part_;    // per row block
+    std::vector<double> halo_;  // per row block: W̄* of the rows above and below it, and a scratch row
     cv::Mat_<std::uint8_t> ambiguous_;
 };
 
