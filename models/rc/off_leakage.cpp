@@ -258,10 +258,11 @@ void OffLeakageSolver::inflow_row(const double* up, const double* r, const doubl
 
 void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep)
 {
-    // The method of the header comment in four sweeps over memory, each row
+    // The method of the header comment in three sweeps over memory, each row
     // computed from its 3-row stencil of the previous sweep's planes, rows in
-    // parallel: 1. predictor, 2. corrector with the buffers, 3. residual
-    // integrals and sups, 4. error contributions and the on-time bound.
+    // parallel: 1.+2. predictor (with halo rows per block) and corrector with
+    // the buffers, 3. residual integrals and sups, 4. error contributions and
+    // the on-time bound.
     const int W = net_.width, H = net_.height;
     const double h = s.h, g = s.gain, fl = in.va_floor_v;
     cv::Mat_<double>& va = *P.va_v;
