@@ -204,11 +204,14 @@ void OffLeakageSolver::for_blocks(Body body) const
 
 void OffLeakageSolver::inflow_row(const cv::Mat_<double>& v, int y, double* o) const
 {
+    const int H = net_.height;
+    inflow_row(y > 0 ? v[y - 1] : nullptr, v[y], y + 1 < H ? v[y + 1] : nullptr, y, o);
+}
+
+void OffLeakageSolver::inflow_row(const double* up, const double* r, const double* dn, int y, double* o) const
+{
     // Σ_j G_ij (v_j − v_i) / C_i (V/s), terms in the order left, right, up, down.
-    const int W = net_.width, H = net_.height;
-    const double* r = v[y];
-    const double* up = y > 0 ? v[y - 1] : nullptr;
-    const double* dn = y + 1 < H ? v[y + 1] : nullptr;
+    const int W = net_.width;
     if (!uniform_) {
         for (int x = 0; x < W; ++x) {
             const double vi = r[x];
@@ -255,56 +258,65 @@ void OffLeakageSolver::inflow_row(const cv::Mat_<double>& v, int y, double* o) c
 
 void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep)
 {
-    // The method of the header comment in four sweeps over memory, each row
+    // The method of the header comment in three sweeps over memory, each row
     // computed from its 3-row stencil of the previous sweep's planes, rows in
-    // parallel: 1. predictor, 2. corrector with the buffers, 3. residual
-    // integrals and sups, 4. error contributions and the on-time bound.
+    // parallel: 1.+2. predictor (with halo rows per block) and corrector with
+    // the buffers, 3. residual integrals and sups, 4. error contributions and
+    // the on-time bound.
     const int W = net_.width, H = net_.height;
     const double h = s.h, g = s.gain, fl = in.va_floor_v;
     cv::Mat_<double>& va = *P.va_v;
     const cv::Mat_<double>& a = *in.slew_v_per_s;
     const double e0 = e_bound_v_;
-    for (cv::Mat_<double>* m : {&v0_, &d_, &wstar_, &wbar_, &u_, &iu_, &q_, &sig_, &rsup_}) m->create(H, W);
+    for (cv::Mat_<double>* m : {&v1_, &d_, &wstar_, &wbar_, &u_, &iu_, &q_, &sig_, &rsup_}) m->create(H, W);
     const int nb = (H + kernels::kRowsPerBlock - 1) / kernels::kRowsPerBlock;
     part_.assign(std::size_t(nb), Part{});
     auto& part = part_;
 
-    // 1. Predictor: own clipped ramp at the inflow of the sub-step start.
-    for_blocks([&](int, int r0, int r1) {
-        for (int y = r0; y < r1; ++y) {
-            double* d = d_[y];
-            inflow_row(va, y, d);
-            const double* vp = va[y];
-            const double* ap = a[y];
-            double* v0 = v0_[y];
-            double* ws = wstar_[y];
-            for (int x = 0; x < W; ++x) {
-                v0[x] = vp[x];
-                ws[x] = ramp_avg(vp[x], g * ap[x] - d[x], h, fl);
-            }
-        }
-    });
-
+    // 1.+2. in one sweep per row block.  1. Predictor: own clipped ramp at the
+    // inflow of the sub-step start, for the block's rows and, into the block's
+    // own halo rows, for the row above and below it (recomputed, identical to
+    // what the neighbouring block computes): the corrector's stencil then
+    // never waits for another block.  The new Va goes to v1_ (the predictors
+    // of other blocks still read the old one); sweep 4 copies it back.
+    halo_.resize(std::size_t(nb) * 3 * std::size_t(W));
+    auto predict_row = [&](int y, double* ws, double* dtmp) {
+        inflow_row(va, y, dtmp);
+        const double* vp = va[y];
+        const double* ap = a[y];
+        for (int x = 0; x < W; ++x) ws[x] = ramp_avg(vp[x], g * ap[x] - dtmp[x], h, fl);
+    };
     // 2. Corrector: inflow on the averages, exact ramp per node.  wbar_ <- W̄ − W̄*.
     const kernels::Thresholds th_u = kernels::make_thresholds(in.vth_uniform_v, in.hysteresis_v);
     for_blocks([&](int b, int r0, int r1) {
         Part& pt = part[std::size_t(b)];
+        double* ws_up = &halo_[std::size_t(b) * 3 * std::size_t(W)];
+        double* ws_dn = ws_up + W;
+        double* dtmp = ws_dn + W;
+        for (int y = r0; y < r1; ++y) predict_row(y, wstar_[y], d_[y]);
+        if (r0 > 0) predict_row(r0 - 1, ws_up, dtmp);
+        if (r1 < H) predict_row(r1, ws_dn, dtmp);
         for (int y = r0; y < r1; ++y) {
             double* d = d_[y];
-            inflow_row(wstar_, y, d);
-            double* vp = va[y];
+            const double* wup = y == 0 ? nullptr : y == r0 ? ws_up : wstar_[y - 1];
+            const double* wdn = y + 1 == H ? nullptr : y + 1 == r1 ? ws_dn : wstar_[y + 1];
+            inflow_row(wup, wstar_[y], wdn, y, d);
+            double* vp = v1_[y];
             std::uint8_t* onp = (*P.on)[y];
             double* qp = (*P.q_s)[y];
             double* tp = P.tint_s ? (*P.tint_s)[y] : nullptr;
             const double* vthp = in.vth_v ? (*in.vth_v)[y] : nullptr;
             const double* ap = a[y];
-            const double* v0p = v0_[y];
+            const double* v0p = va[y];
             const double* ws = wstar_[y];
             double* sg = sig_[y];
             double* wd = wbar_[y];
             double* up = u_[y];
             double* iup = iu_[y];
             const double* cp = net_.c_a_plane.empty() ? nullptr : net_.c_a_plane[y];
+            // The charge sums in locals (in x order): through pt they would be
+            // stored and reloaded every node (the planes may alias).
+            double photo = pt.photo, clipped = pt.clipped;
             for (int x = 0; x < W; ++x) {
                 const kernels::Thresholds th = vthp ? kernels::make_thresholds(vthp[x], in.hysteresis_v) : th_u;
                 const double v0 = v0p[x];
@@ -314,9 +326,9 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 qp[x] += g * ton;
                 if (tp) tp[x] += ton;
                 const double c = cp ? cp[x] : net_.c_a_f;
-                pt.photo += c * g * ap[x] * h;
+                photo += c * g * ap[x] * h;
                 const double lin = v0 - sigma * h;
-                if (lin < fl) pt.clipped += c * (fl - lin);
+                if (lin < fl) clipped += c * (fl - lin);
                 onp[x] = r.on_after ? 1 : 0;
                 vp[x] = r.v_after;
                 sg[x] = sigma;
@@ -324,6 +336,8 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 up[x] = std::max(std::abs(v0 - ws[x]), std::abs(r.v_after - ws[x]));
                 iup[x] = ramp_abs_dev_integral(v0, sigma, h, fl, ws[x]);
             }
+            pt.photo = photo;
+            pt.clipped = clipped;
         }
     });
 
@@ -370,8 +384,8 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
             const double* qu = y > 0 ? q_[y - 1] : nullptr;
             const double* qd = y + 1 < H ? q_[y + 1] : nullptr;
             const double* kp = kappa_i_[y];
-            const double* v0p = v0_[y];
-            const double* v1p = va[y];
+            double* v0p = va[y];  // old Va; replaced by the new one after the row
+            const double* v1p = v1_[y];
             const double* sg = sig_[y];
             const double* rs = rsup_[y];
             const double* d = d_[y];
@@ -430,6 +444,7 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 amb[x] = ((amb[x] || near) && in_band) ? 1 : 0;
             }
             pt.local_max = lm;
+            std::copy(v1p, v1p + W, v0p);
         }
     });
     double local_max = 0;
