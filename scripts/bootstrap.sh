@@ -48,11 +48,7 @@ sanitizer_stage() {
     "${launcher[@]}" >/dev/null
   cmake --build build-asan -j"$jobs"
   local t1=$SECONDS
-  # Excluded until fixed: the sweep tests (test_sweep_cli, test_sweep_startup) fail under
-  # LeakSanitizer: every point's forked child (models/app/fork_server.cpp, run_child)
-  # exits from inside sc_main, leaving its argv vector and SystemC's sc_elab_and_sim argv
-  # copy allocated (docs/reliability.md).
-  bash scripts/sanitizers/ctest_asan.sh build-asan -E "^(test_sweep_cli|test_sweep_startup):"
+  bash scripts/sanitizers/ctest_asan.sh build-asan
   echo "bootstrap: sanitizer stage: build $((t1 - t0)) s, suite $((SECONDS - t1)) s" >&2
 }
 

@@ -223,8 +223,25 @@ TEST_CASE("crash: a point killed by a signal is a failed row naming the signal -
         std::vector<char*> argv;
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);
+        // Under AddressSanitizer the point's own SEGV handler would report the signal and exit
+        // with a code instead of dying by it; the point must die by the signal, as an
+        // uninstrumented crash does (the option means nothing to a normal build).
+        std::vector<std::string> env_text;
+        bool asan_set = false;
+        for (char** e = environ; *e != nullptr; ++e) {
+            std::string v = *e;
+            if (v.rfind("ASAN_OPTIONS=", 0) == 0) {
+                v += ":handle_segv=0";
+                asan_set = true;
+            }
+            env_text.push_back(v);
+        }
+        if (!asan_set) env_text.emplace_back("ASAN_OPTIONS=handle_segv=0");
+        std::vector<char*> envp;
+        for (auto& v : env_text) envp.push_back(v.data());
+        envp.push_back(nullptr);
         pid_t sweep = -1;
-        REQUIRE(posix_spawn(&sweep, argv[0], nullptr, nullptr, argv.data(), environ) == 0);
+        REQUIRE(posix_spawn(&sweep, argv[0], nullptr, nullptr, argv.data(), envp.data()) == 0);
         const fs::path err = d / "out/points/0001/stderr.txt";
         pid_t point = -1;
         const auto t0 = std::chrono::steady_clock::now();
