@@ -53,28 +53,47 @@ def main():
         log = open(os.path.join(tmp, "log.txt"), "w+")
         p = subprocess.Popen([a.sehdr, "run", "--config", cfg, "--out", os.path.join(tmp, "out")],
                              stdout=log, stderr=subprocess.STDOUT)
-        samples = []  # (frame reached, rss kB)
-        frame = 0
+        # sehdr prints a progress line every 2 s, so on a fast machine a window of a tenth of
+        # the frames may hold no line at all: each RSS sample gets the frame interpolated in
+        # time between the progress lines seen (and the start of the process, frame 0).
+        samples = []  # (time s, rss kB)
+        seen = [(0.0, 0)]  # (time s, frame reached)
         t0 = time.time()
         while p.poll() is None:
             r = rss_kb(p.pid)
+            now = time.time() - t0
             log.flush()
             log.seek(0)
             done = re.findall(r"sehdr: frame (\d+)/", log.read())
-            if done:
-                frame = int(done[-1])
+            if done and int(done[-1]) > seen[-1][1]:
+                seen.append((now, int(done[-1])))
             if r is not None:
-                samples.append((frame, r))
+                samples.append((now, r))
             time.sleep(0.05)
         wall = time.time() - t0
+        log.seek(0)
+        done = re.findall(r"sehdr: frame (\d+)/", log.read())
+        if done and int(done[-1]) > seen[-1][1]:
+            seen.append((wall, int(done[-1])))
         if p.returncode != 0:
             log.seek(0)
             sys.stderr.write(log.read())
             sys.exit(f"soak: sehdr failed with exit code {p.returncode}")
-        base = [r for fr, r in samples if a.frames // 10 <= fr <= a.frames // 5]
-        end = [r for fr, r in samples if fr >= a.frames * 9 // 10]
+        if seen[-1][1] != a.frames:
+            sys.exit(f"soak: the run reported {seen[-1][1]} of {a.frames} frames (progress lines missing?)")
+
+        def frame_at(t):
+            for (ta, fa), (tb, fb) in zip(seen, seen[1:]):
+                if t <= tb:
+                    return fa + (fb - fa) * (t - ta) / (tb - ta) if tb > ta else fb
+            return None  # after the last frame: outputs being written, not the steady state
+
+        framed = [(frame_at(t), r) for t, r in samples]
+        framed = [(fr, r) for fr, r in framed if fr is not None]
+        base = [r for fr, r in framed if a.frames // 10 <= fr <= a.frames // 5]
+        end = [r for fr, r in framed if fr >= a.frames * 9 // 10]
         if not base or not end:
-            sys.exit("soak: too few samples (progress lines missing?)")
+            sys.exit(f"soak: too few samples ({len(samples)} in {wall:.1f} s)")
         b, e = max(base), max(end)
         growth_mb = (e - b) / 1024.0
         print(f"soak: {a.frames} frames of {a.width}x{a.height} at 16 bits in {wall:.1f} s wall; "
