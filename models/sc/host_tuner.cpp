@@ -100,7 +100,7 @@ void host_tuner::frames_b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
 
 void host_tuner::access(tlm::tlm_command cmd, std::uint32_t offset, std::uint32_t& value, sc_time delay)
 {
-    tlm::tlm_generic_payload gp;
+    tlm::tlm_generic_payload& gp = reg_gp_;
     unsigned char data[4];
     std::memcpy(data, &value, 4);  // registers are little-endian, as is the host
     gp.set_command(cmd);
@@ -146,14 +146,16 @@ void host_tuner::run()
                    (ctrl & ~fpga::bits::CTRL_CLEAR_ERR) | fpga::bits::CTRL_RUN | fpga::bits::CTRL_IRQ_EN, link_latency);
     for (;;) {
         while (queue_.empty() || queue_.front().arrival > sc_core::sc_time_stamp()) sc_core::wait(arrived_);
-        Pending p = std::move(queue_.front());
+        current_ = std::move(queue_.front());
+        Pending& p = current_;
         queue_.pop_front();
         // The FPGA raises FRAME_IRQ when a frame is done; a frame without it
         // means the interrupt path is broken (or was disabled in CTRL).
         if (!frame_irq.read())
             SC_REPORT_WARNING("sehdr/host/irq",
                               fmt::format("frame {} arrived without the frame interrupt", p.info.frame).c_str());
-        TunedFrame t;
+        tuning_ = TunedFrame{};
+        TunedFrame& t = tuning_;
         t.info = p.info;
         t.arrived = p.arrival;
         metrics_->measure(p.codes, t.metrics);

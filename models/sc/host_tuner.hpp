@@ -76,8 +76,17 @@ private:
     std::deque<Pending> queue_;
     sc_core::sc_event arrived_;
     TunedFrame last_;
+    // The frame being tuned lives here, not in run()'s locals, for the reason given at reg_gp_:
+    // run() waits on register writes while it holds them.
+    Pending current_;
+    TunedFrame tuning_;
     std::int64_t tuned_ = 0;
     std::int64_t writes_ = 0;
+    // The register-access payload is a member, not a local of access(): the target synchronises
+    // (waits) inside b_transport, and a thread suspended there when the simulation stops never
+    // returns, so a local payload would never be destroyed.  Accesses are blocking and come from
+    // this module's thread only, so one payload serves them all.
+    tlm::tlm_generic_payload reg_gp_;
     sc_core::sc_signal<double> sig_t_adj_s_, sig_corr_;
     sc_core::sc_signal<std::int64_t> sig_sat_;
     sc_core::sc_signal<int> sig_phase_;               // 0 fixed, 1 tuning, 2 locked
