@@ -51,6 +51,10 @@ std::optional<ImageDims> radiance(std::ifstream& in)
         long long n1 = 0, n2 = 0;
         if (std::sscanf(line.c_str(), "%2s %lld %2s %lld", a, &n1, b, &n2) != 4) return std::nullopt;
         const bool y_first = a[1] == 'Y';
+        // A number too long for 64 bits comes back saturated: hold both to ±2^32, far above any
+        // pixel limit, so that the size check refuses the file instead of seeing a wrapped value.
+        n1 = std::clamp(n1, -(1LL << 32), 1LL << 32);
+        n2 = std::clamp(n2, -(1LL << 32), 1LL << 32);
         return make_dims(y_first ? n2 : n1, y_first ? n1 : n2, "Radiance HDR", 3, "RGB");
     }
     return std::nullopt;
