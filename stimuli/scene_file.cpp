@@ -113,7 +113,7 @@ cv::Mat_<double> load_scene_file(const std::string& path, const std::string& key
     if (dims) {
         if (dims->width < 1 || dims->height < 1)
             fail(what, fmt::format("{} header declares a {}x{} image", dims->format, dims->width, dims->height));
-        if (dims->width * dims->height > max_scene_pixels)
+        if (dims->width > max_scene_pixels / dims->height)  // w·h > limit, without overflowing w·h
             fail(what, fmt::format("{} header declares {}x{} = {:.4g} pixels, above the limit of {} pixels for a scene",
                                    dims->format, dims->width, dims->height, double(dims->width) * double(dims->height),
                                    max_scene_pixels));
