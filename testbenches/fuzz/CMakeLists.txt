@@ -5,6 +5,8 @@ if(NOT SEHDR_FUZZ)
   return()
 endif()
 set(SEHDR_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz target runs under ctest")
+# A fixed seed keeps the CI run reproducible (fuzz longer, or with other seeds, by hand).
+set(SEHDR_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the ctest runs")
 
 # Coverage feedback from the code under attack: the parsers and their checks.
 foreach(lib sehdr_config sehdr_stimuli)
@@ -22,7 +24,7 @@ function(sehdr_fuzz_target name)
   set(grown ${CMAKE_BINARY_DIR}/fuzz/corpus-${name})
   file(MAKE_DIRECTORY ${grown})
   add_test(NAME fuzz:${name}
-    COMMAND ${name} -max_total_time=${SEHDR_FUZZ_SECONDS} -timeout=60 -rss_limit_mb=3072
+    COMMAND ${name} -seed=${SEHDR_FUZZ_SEED} -max_total_time=${SEHDR_FUZZ_SECONDS} -timeout=60 -rss_limit_mb=3072
             -print_final_stats=1 -artifact_prefix=${CMAKE_BINARY_DIR}/fuzz/${name}- ${grown} ${F_SEEDS})
   set_tests_properties(fuzz:${name} PROPERTIES TIMEOUT 600 LABELS fuzz)
 endfunction()
