@@ -50,19 +50,6 @@ bool write_full(int fd, const void* data, std::size_t n)
     return true;
 }
 
-bool read_full(int fd, void* data, std::size_t n)
-{
-    char* p = static_cast<char*>(data);
-    while (n > 0) {
-        const ssize_t r = ::read(fd, p, n);
-        if (r < 0 && errno == EINTR) continue;
-        if (r <= 0) return false;
-        p += r;
-        n -= std::size_t(r);
-    }
-    return true;
-}
-
 // A request: a count, then each field as a length and its bytes.
 bool send_fields(int fd, const std::vector<std::string>& fields)
 {

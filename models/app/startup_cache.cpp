@@ -1,5 +1,7 @@
 #include "app/startup_cache.hpp"
 
+#include "app/subprocess.hpp"
+
 #include <fmt/format.h>
 
 #include <cerrno>
@@ -73,18 +75,6 @@ std::uint64_t hash_text(const std::string& s, std::uint64_t seed)
     return hash_bytes(reinterpret_cast<const unsigned char*>(s.data()), s.size(), seed);
 }
 
-bool read_all(int fd, char* p, std::size_t n)
-{
-    while (n > 0) {
-        const ssize_t r = ::read(fd, p, n);
-        if (r < 0 && errno == EINTR) continue;
-        if (r <= 0) return false;
-        p += r;
-        n -= std::size_t(r);
-    }
-    return true;
-}
-
 std::unique_ptr<StartupCache>& global()
 {
     static std::unique_ptr<StartupCache> c = std::make_unique<StartupCache>(fs::path());
@@ -118,10 +108,10 @@ bool StartupCache::get_into(const std::string& key, const std::function<char*(st
     const std::string head = std::string(kMagic) + build_id_ + "\n" + key + '\0';
     if (::fstat(fd, &st) == 0 && std::size_t(st.st_size) >= head.size()) {
         std::string got(head.size(), '\0');
-        if (read_all(fd, got.data(), got.size()) && got == head) {
+        if (read_full(fd, got.data(), got.size()) && got == head) {
             const std::size_t n = std::size_t(st.st_size) - head.size();
             char* dst = alloc(n);
-            ok = dst != nullptr && read_all(fd, dst, n);
+            ok = dst != nullptr && read_full(fd, dst, n);
         }
     }
     ::close(fd);

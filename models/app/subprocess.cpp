@@ -153,4 +153,17 @@ std::filesystem::path self_executable()
     return p;
 }
 
+bool read_full(int fd, void* data, std::size_t n)
+{
+    char* p = static_cast<char*>(data);
+    while (n > 0) {
+        const ssize_t r = ::read(fd, p, n);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) return false;
+        p += r;
+        n -= std::size_t(r);
+    }
+    return true;
+}
+
 }  // namespace sehdr::app

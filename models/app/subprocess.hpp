@@ -57,6 +57,9 @@ private:
 // Starts argv[0] (searched in PATH when it has no '/') with argv, waits for it.
 SpawnResult run_process(const std::vector<std::string>& argv, const SpawnOptions& opt = {});
 
+// Reads exactly n bytes from fd, retrying after signals; false at end of file or on an error.
+bool read_full(int fd, void* data, std::size_t n);
+
 // Absolute path of the running executable (/proc/self/exe), for children that are
 // this program again (e.g. one `sehdr run` per sweep point).
 std::filesystem::path self_executable();
