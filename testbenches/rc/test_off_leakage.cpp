@@ -351,3 +351,57 @@ TEST_CASE("Off-leakage rows run in parallel: bit-identical planes and bounds for
         }
     }
 }
+
+TEST_CASE("Watched nodes: each sub-step's ramp as the planes follow it, planes unchanged bit for bit")
+{
+    const int w = 6, h = 5;
+    for (double r_off : {1e12, std::numeric_limits<double>::infinity()}) {
+        CAPTURE(r_off);
+        Scene s = make_scene(w, h, 8), plain = make_scene(w, h, 8);
+        const Scene s0 = make_scene(w, h, 8);
+        OffLeakageSolver sol({w, h, r_off, kC, {}, {}}), ref({w, h, r_off, kC, {}, {}});
+        const std::vector<cv::Point> nodes = {{0, 0}, {3, 2}, {5, 4}, {2, 1}};
+        sol.set_watched(nodes);
+        LeakageInputs in{&s.slew, &s.vth, 0.75, 0.02, 0.0, false};
+        LeakageInputs in_p{&plain.slew, &plain.vth, 0.75, 0.02, 0.0, false};
+        const auto rep = sol.advance(planes_of(s), in, kStretches);
+        ref.advance(planes_of(plain), in_p, kStretches);
+        CHECK(cv::norm(s.va, plain.va, cv::NORM_INF) == 0.0);
+        CHECK(cv::norm(s.q, plain.q, cv::NORM_INF) == 0.0);
+        CHECK(cv::norm(s.on, plain.on, cv::NORM_INF) == 0.0);
+        CHECK(cv::norm(s.qerr, plain.qerr, cv::NORM_INF) == 0.0);
+        REQUIRE(sol.watched_steps().size() == nodes.size());
+        for (std::size_t k = 0; k < nodes.size(); ++k) {
+            const auto& st = sol.watched_steps()[k];
+            const cv::Point n = nodes[k];
+            REQUIRE(st.size() == std::size_t(rep.substeps));
+            double v = s0.va(n.y, n.x), t_end = 0;
+            int stretch = 0;
+            for (const WatchedStep& w1 : st) {
+                if (w1.stretch != stretch) {
+                    CHECK(w1.stretch == stretch + 1);
+                    CHECK(t_end == Approx(kStretches[std::size_t(stretch)].duration_s).epsilon(1e-12));
+                    stretch = w1.stretch;
+                    t_end = 0;
+                }
+                CHECK(w1.t_s == Approx(t_end).margin(1e-15));
+                CHECK(w1.v0_v == v);
+                CHECK(w1.gain == kStretches[std::size_t(w1.stretch)].gain);
+                const double lin = w1.v0_v - w1.sigma_v_per_s * w1.h_s;
+                CHECK(w1.v1_v == Approx(w1.sigma_v_per_s > 0 ? std::max(lin, 0.0) : lin).margin(1e-15));
+                v = w1.v1_v;
+                t_end = w1.t_s + w1.h_s;
+            }
+            CHECK(stretch == int(kStretches.size()) - 1);
+            CHECK(st.back().v1_v == s.va(n.y, n.x));
+            CHECK(st.back().q1_s == s.q(n.y, n.x));
+            CHECK(st.back().on1 == (s.on(n.y, n.x) != 0));
+        }
+        // A second call records only its own sub-steps.
+        const double v_before = s.va(0, 0);
+        const int n2 = sol.advance(planes_of(s), in, {{1e-3, 1.0, 1.0}}).substeps;
+        CHECK(sol.watched_steps()[0].size() == std::size_t(n2));
+        CHECK(sol.watched_steps()[0].front().v0_v == v_before);
+        CHECK(sol.watched_steps()[0].front().t_s == 0.0);
+    }
+}
