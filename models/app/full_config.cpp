@@ -146,12 +146,6 @@ void validate_all(const FullConfig& c)
 {
     config::validate_core(c.core);
     if (const auto w = config::c_a_rule_warning(c.core); !w.empty()) std::cerr << "sehdr: warning: " << w << "\n";
-    if (c.rc.off.finite())
-        // The planes, integration times and codes are exact; only the probes' display between two
-        // passes is not, so the VCD must not be read as the leaky waveform there.
-        std::cerr << "sehdr: warning: switches.r_off is finite: probe traces (VCD) between GL_EN pulses "
-                     "follow the ideal ramp; they take the exact leaky values at every pulse and at readout "
-                     "(docs/models/switch_off_leakage.md)\n";
     check_resource_limits(c);
     tuner::validate_tuner(c.tuner);
     noise::validate_noise(c.noise);

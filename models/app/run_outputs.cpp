@@ -270,6 +270,16 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
         ol["r_off_ohm"] = os->r_off_ohm;
         ol["temperature_k"] = cfg_.noise.noise.temperature_k;
         ol["last_integration"] = last;
+        // Probes between pulses (docs/models/switch_off_leakage.md, section 4): stretches whose end the
+        // sequencer announced follow the solver's own trajectory; the others follow the probe's own ramp
+        // between two passes.
+        const auto& ac = top.chip.array.open_ahead_counts();
+        ol["probe_stretches"] = {{"exact", ac.exact},
+                                 {"undone", ac.undone},
+                                 {"unannounced", ac.unannounced},
+                                 {"note", "GL_EN-low stretches with probes, whole run: exact = probes on the solver's "
+                                          "trajectory; undone / unannounced = probes on their own ramp between "
+                                          "passes (exact at every pass)"}};
         j["off_leakage"] = ol;
     }
     // Wall-clock figures vary run to run; everything else in the outputs is reproducible.

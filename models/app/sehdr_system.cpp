@@ -109,6 +109,7 @@ sehdr_system::sehdr_system(sc_core::sc_module_name nm, const FullConfig& cfg, co
         auto nm = std::make_shared<noise::NoiseModel>(cfg.core, cfg.noise, c_a_plane, node_w, node_h);
         chip.effects_for_frame = [nm](std::int64_t frame) { return nm->frame(frame); };
     }
+    chip.open_stretch_end = [this](const sc_core::sc_time& now) { return fpga.open_stretch_end(now); };
     chip.rc_transient_samples = chip.switches.finite() ? cfg.core.output.vcd_rc_samples : 0;
     if (cfg.core.output.vcd_samples_per_frame > 0)
         chip.vcd_sample_period_s = cfg.core.sequencer.t_max_s / cfg.core.output.vcd_samples_per_frame;

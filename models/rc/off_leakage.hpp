@@ -143,6 +143,18 @@ public:
         watched_steps_.assign(watched_.size(), {});
     }
     const std::vector<std::vector<WatchedStep>>& watched_steps() const { return watched_steps_; }
+    // What advance() carries between calls (the Va bound, the on-time
+    // ambiguity flags), to undo a speculative advance.
+    struct Carry {
+        double e_bound_v = 0;
+        cv::Mat_<std::uint8_t> ambiguous;
+    };
+    Carry carry() const { return {e_bound_v_, ambiguous_.clone()}; }
+    void restore(const Carry& c)
+    {
+        e_bound_v_ = c.e_bound_v;
+        ambiguous_ = c.ambiguous.clone();
+    }
     double va_bound_v() const { return e_bound_v_; }
 
     bool coupled() const { return kappa_ > 0; }

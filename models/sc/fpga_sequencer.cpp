@@ -111,6 +111,7 @@ void fpga_sequencer::sequence()
         rst.write(false);
         const sc_time t0 = sc_core::sc_time_stamp();
         capturing_.capture_start = t0;
+        in_capture_ = true;
         const sc_time t_end = t0 + ps(s.t_max_ps);
         if (s.t_adj_ps == 0) {
             gl_en.write(true);  // global adaptation: one node all frame
@@ -127,6 +128,7 @@ void fpga_sequencer::sequence()
             }
             wait_until(t_end);
         }
+        in_capture_ = false;
         read.write(true);
         capturing_.capture_end = t_end;
         reading_ = capturing_;
@@ -134,6 +136,21 @@ void fpga_sequencer::sequence()
         read.write(false);
         t_frame += ps(s.frame_period_ps);
     }
+}
+
+sc_time fpga_sequencer::open_stretch_end(const sc_time& now) const
+{
+    if (!in_capture_ || now < capturing_.capture_start) return sc_core::sc_max_time();
+    const sc_time t0 = capturing_.capture_start;
+    const std::uint64_t t_adj = capturing_.t_adj_ps, t_max = capturing_.t_max_ps;
+    const std::uint64_t dt = (now - t0).value();            // ps
+    if (t_adj == 0) return dt == 0 ? now : t0 + ps(t_max);  // GL_EN high from t0 to the READ
+    {
+        // The rising edges of sequence(): t0 + k*T_adj for k >= 1 while k*T_adj < T_max.
+        const std::uint64_t k = std::max<std::uint64_t>(1, (dt + t_adj - 1) / t_adj);
+        if (k * t_adj < t_max) return t0 + ps(k * t_adj);
+    }
+    return t0 + ps(t_max);
 }
 
 void fpga_sequencer::pixels_b_transport(tlm::tlm_generic_payload& gp, sc_time& delay)

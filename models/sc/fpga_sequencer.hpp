@@ -46,6 +46,10 @@ public:
 
     void trace(sc_core::sc_trace_file* tf) const override;
     std::int64_t frames_sent() const { return frames_sent_; }
+    // End of the GL_EN-low stretch that starts at `now` inside the frame in
+    // capture: the next GL_EN rising edge of the latched schedule (fixed for
+    // the frame), or the READ edge; sc_max_time() outside a capture.
+    sc_core::sc_time open_stretch_end(const sc_core::sc_time& now) const;
 
 private:
     void sequence();
@@ -68,6 +72,7 @@ private:
     std::vector<bool> row_seen_;
     int rows_seen_ = 0;
     FrameInfo capturing_, reading_;
+    bool in_capture_ = false;  // between RST falling and READ rising
     sc_core::sc_event frame_complete_;
     FrameInfoExtension link_ext_;       // declared before the payload: destroyed after it
     tlm::tlm_generic_payload link_gp_;  // the host-link transaction, reused per frame

@@ -108,6 +108,7 @@ void photodiode_array::begin_frame(const stimuli::FrameStimulus& stim, double wi
     last_mean_v_ = params.electrical.v_reset_v;
     slew_valid_ = false;
     rc_phase_ = false;
+    ahead_ = false;  // a stretch left open by an aborted frame
     if (open_model_acts()) open_model_->begin_open_frame();
     open(Segment::Kind::separate, 0.0, 0.0, false);
 }
@@ -191,6 +192,29 @@ kernels::PassSpec photodiode_array::pass_spec(bool store_va, const cv::Mat_<doub
 
 kernels::PassResult photodiode_array::flush(bool store_va, const cv::Mat_<double>* va_end)
 {
+    if (ahead_) {
+        // The stretch advanced ahead ends here: as announced, or undone.
+        ahead_ = false;
+        bool same = va_end == nullptr && pending_.size() == ahead_segs_.size();
+        for (std::size_t i = 0; same && i < pending_.size(); ++i) {
+            const Segment &a = pending_[i], &b = ahead_segs_[i];
+            same = a.kind == b.kind && a.t0_s == b.t0_s && a.t1_s == b.t1_s && a.gain == b.gain;
+        }
+        if (same) {
+            pending_.clear();
+            ++ahead_counts_.exact;
+            if (on_planes_advanced) on_planes_advanced();
+            return ahead_result_;
+        }
+        undo_open_ahead();
+        ++ahead_counts_.undone;
+    } else if (open_model_acts() && !watched_.empty()) {
+        for (const Segment& s : pending_)
+            if (s.kind == Segment::Kind::separate) {
+                ++ahead_counts_.unannounced;
+                break;
+            }
+    }
     if (open_model_acts()) {
         for (const Segment& s : pending_)
             if (s.kind == Segment::Kind::separate) return flush_open_model(va_end);
@@ -206,10 +230,18 @@ kernels::PassResult photodiode_array::flush(bool store_va, const cv::Mat_<double
 
 kernels::PassResult photodiode_array::flush_open_model(const cv::Mat_<double>* va_end)
 {
-    // Runs of `separate` segments go to the switch model, everything else to
-    // the plane pass, in order; Va is stored throughout.
     std::vector<Segment> segs;
     segs.swap(pending_);
+    const kernels::PassResult r = run_open_model(segs, va_end, false);
+    if (on_planes_advanced) on_planes_advanced();
+    return r;
+}
+
+kernels::PassResult photodiode_array::run_open_model(const std::vector<Segment>& segs, const cv::Mat_<double>* va_end,
+                                                     bool watch)
+{
+    // Runs of `separate` segments go to the switch model, everything else to
+    // the plane pass, in order; Va is stored throughout.
     const cv::Mat_<double>& slew = slew_plane();
     bool first = true;
     bool last_was_pass = false;
@@ -234,7 +266,8 @@ kernels::PassResult photodiode_array::flush_open_model(const cv::Mat_<double>* v
         if (sep) {
             const std::vector<Segment> run(segs.begin() + std::ptrdiff_t(i), segs.begin() + std::ptrdiff_t(j));
             open_model_->advance_open({planes_, slew, run, window_end_s_, params.vth_uniform_v,
-                                       params.electrical.hysteresis_v, params.electrical.va_floor_v, force_on});
+                                       params.electrical.hysteresis_v, params.electrical.va_floor_v, force_on,
+                                       watch ? &watched_ : nullptr, watch ? &tracks_ : nullptr});
             last_was_pass = false;
         }
         first = false;
@@ -248,8 +281,63 @@ kernels::PassResult photodiode_array::flush_open_model(const cv::Mat_<double>* v
         r = kernels::run_pass(planes_, spec);
     }
     count_buffers(r.pixels_on);
-    if (on_planes_advanced) on_planes_advanced();
     return r;
+}
+
+bool photodiode_array::advance_open_ahead(double t_end_s)
+{
+    if (ahead_ || !open_model_acts() || watched_.empty() || connected_ || rc_phase_ ||
+        open_kind_ != Segment::Kind::separate || !(t_end_s > open_t0_))
+        return false;
+    // The segments the stretch will close: split at every gain breakpoint
+    // inside it (sensor_chip::gain_breakpoint -> split), as close_open would.
+    ahead_segs_.clear();
+    Segment s = open_segment(t_end_s);
+    for (const auto& g : gain_) {
+        if (!(g.t_start_s > s.t0_s) || !(g.t_start_s < t_end_s)) continue;
+        Segment c = s;
+        c.t1_s = g.t_start_s;
+        ahead_segs_.push_back(c);
+        s.t0_s = g.t_start_s;
+        s.gain = gain_at(s.t0_s);
+        s.v0_common_v = 0.0;
+        s.slew_common_v_per_s = s.gain * mean_slew_a_;
+        s.jump = false;
+    }
+    ahead_segs_.push_back(s);
+    // What the pass changes, to undo it if the stretch ends otherwise.
+    planes_.va_v.copyTo(undo_.va);
+    planes_.q_s.copyTo(undo_.q);
+    planes_.on.copyTo(undo_.on);
+    if (planes_.tint_s.empty())
+        undo_.tint.release();
+    else
+        planes_.tint_s.copyTo(undo_.tint);
+    undo_.act = act_;
+    undo_.on_count = on_count_;
+    undo_.passes = passes_;
+    undo_.carry = open_model_->save_open();
+    ahead_before_ = pending_;
+    std::vector<Segment> segs;
+    segs.swap(pending_);
+    segs.insert(segs.end(), ahead_segs_.begin(), ahead_segs_.end());
+    ahead_result_ = run_open_model(segs, nullptr, true);
+    ahead_ = true;
+    ahead_end_s_ = t_end_s;
+    return true;
+}
+
+void photodiode_array::undo_open_ahead()
+{
+    undo_.va.copyTo(planes_.va_v);
+    undo_.q.copyTo(planes_.q_s);
+    undo_.on.copyTo(planes_.on);
+    if (!undo_.tint.empty()) undo_.tint.copyTo(planes_.tint_s);
+    act_ = undo_.act;
+    on_count_ = undo_.on_count;
+    passes_ = undo_.passes;
+    if (undo_.carry) open_model_->restore_open(*undo_.carry);
+    pending_.insert(pending_.begin(), ahead_before_.begin(), ahead_before_.end());
 }
 
 void photodiode_array::count_buffers(std::int64_t on_now)
@@ -271,7 +359,7 @@ double photodiode_array::connect(double t_s)
     close_open(t_s);
     double mean;
     ++act_.pulses;
-    if (pending_.empty() && start_uniform_) {
+    if (pending_.empty() && start_uniform_ && !ahead_) {
         mean = start_v_;  // nothing happened since the last common start: no pass needed
     } else {
         const auto r = flush(!planes_.va_v.empty());

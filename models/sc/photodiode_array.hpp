@@ -146,9 +146,37 @@ public:
     // probes take the planes' state (their own ramps do not see the coupling).
     std::function<void()> on_planes_advanced;
 
+    // Nodes (node grid, e.g. the probes') whose trajectory between pulses the
+    // open-switch model reports (switches::OpenTrack), in this order.
+    void set_watched_nodes(std::vector<cv::Point> nodes) { watched_ = std::move(nodes); }
+    // The open stretch in progress (GL_EN low since the last falling edge or
+    // the frame start) will end at t_end_s (the next GL_EN rising edge or the
+    // readout, from the sequencer's fixed schedule).  With an open-switch
+    // model that acts and watched nodes, the planes are advanced over it now
+    // by the same pass the next GL_EN rising edge would run (so the planes are
+    // bit for bit the same) and open_tracks() gives the watched nodes' exact
+    // trajectory before SystemC time reaches its events.  If the stretch does
+    // not end as announced (other segments, another end time), the planes go
+    // back to their state here and the pass runs lazily, as without it.
+    // Returns whether the stretch was advanced ahead.
+    bool advance_open_ahead(double t_end_s);
+    // The watched nodes' tracks while a stretch advanced ahead is in progress; null otherwise.
+    const std::vector<switches::OpenTrack>* open_tracks() const { return ahead_ ? &tracks_ : nullptr; }
+    double open_ahead_end_s() const { return ahead_end_s_; }
+    // Open stretches with watched nodes: advanced ahead and confirmed (exact
+    // probes), advanced ahead but ended otherwise (undone, lazy), and never
+    // announced (lazy: probes follow their own ramp between passes).
+    struct OpenAheadCounts {
+        std::int64_t exact = 0, undone = 0, unannounced = 0;
+    };
+    const OpenAheadCounts& open_ahead_counts() const { return ahead_counts_; }
+
 private:
     kernels::PassResult flush(bool store_va, const cv::Mat_<double>* va_end = nullptr);
     kernels::PassResult flush_open_model(const cv::Mat_<double>* va_end);
+    kernels::PassResult run_open_model(const std::vector<kernels::Segment>& segs, const cv::Mat_<double>* va_end,
+                                       bool watch);
+    void undo_open_ahead();
     kernels::PassSpec pass_spec(bool store_va, const cv::Mat_<double>* va_end) const;
     void close_open(double t_s);
     const cv::Mat_<double>& slew_plane();
@@ -195,6 +223,22 @@ private:
     cv::Mat_<double> slew_;    // gain-1 slew plane a_i (V/s), built once per frame
     bool slew_valid_ = false;
     const switches::SwitchModel* open_model_ = nullptr;  // switch_network's model
+    // Open stretch advanced ahead (advance_open_ahead).
+    std::vector<cv::Point> watched_;
+    bool ahead_ = false;
+    double ahead_end_s_ = 0;
+    std::vector<kernels::Segment> ahead_segs_;    // the separate segments announced
+    std::vector<kernels::Segment> ahead_before_;  // pending segments the ahead pass consumed
+    kernels::PassResult ahead_result_;
+    std::vector<switches::OpenTrack> tracks_;
+    struct AheadUndo {
+        cv::Mat_<double> va, q, tint;
+        cv::Mat_<std::uint8_t> on;
+        PlaneActivity act;
+        std::int64_t on_count = 0, passes = 0;
+        std::unique_ptr<switches::OpenCarry> carry;
+    } undo_;
+    OpenAheadCounts ahead_counts_;
 };
 
 }  // namespace sehdr::sc

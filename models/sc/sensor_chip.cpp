@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -74,6 +75,7 @@ void sensor_chip::add_probe(const std::string& name, int x, int y)
 {
     ProbeState p;
     p.name = name;
+    p.index = probes_.size();
     p.x = x;
     p.y = y;
     p.nx = array.architecture().node_x(x);
@@ -90,6 +92,50 @@ void sensor_chip::add_probe(const std::string& name, int x, int y)
     p.va_held = p.vpx_held = v_power_up_v;
     p.buf_sig = &buffers.add_probe_output(fmt::format("{}_buf", name));
     probes_.push_back(p);
+    std::vector<cv::Point> nodes;
+    for (const auto& q : probes_) nodes.emplace_back(q.nx, q.ny);
+    array.set_watched_nodes(std::move(nodes));
+}
+
+// An open stretch starts: with its end known, the array advances it ahead so
+// that the probes follow the planes' own trajectory (track_at).
+void sensor_chip::announce_open()
+{
+    if (probes_.empty() || !open_stretch_end || !array.open_model_acts()) return;
+    const sc_core::sc_time te = open_stretch_end(sc_core::sc_time_stamp());
+    if (te == sc_core::sc_max_time() || te < t_int0_) return;
+    // The times the array will be given: now_s() at a rising edge, min(now_s(), T_max) at the readout.
+    array.advance_open_ahead(std::min((te - t_int0_).to_seconds(), t_max_s_));
+}
+
+sensor_chip::TrackPoint sensor_chip::track_at(std::size_t probe, double t) const
+{
+    const auto& tr = (*array.open_tracks())[probe];
+    const auto& R = tr.ramps;
+    TrackPoint tp{{tr.v0_v, tr.on0, tr.q0_s}, tr.on0, tr.v0_v, 0.0, t, kInf};
+    if (R.empty()) return tp;
+    const auto it =
+        std::upper_bound(R.begin(), R.end(), t, [](double tt, const switches::OpenRamp& r) { return tt < r.t0_s; });
+    const std::size_t k = it == R.begin() ? 0 : std::size_t(it - R.begin()) - 1;
+    const switches::OpenRamp& r = R[k];
+    const double t_end = k + 1 < R.size() ? R[k + 1].t0_s : array.open_ahead_end_s();
+    if (!(t < t_end)) {
+        // The end of the ramp: the planes' own values.
+        tp.n = {r.v1_v, r.on1, r.q1_s};
+        tp.on_start = r.on1;
+        tp.v0 = r.v1_v;
+        return tp;
+    }
+    tp.on_start = k ? R[k - 1].on1 : tr.on0;
+    const double q0 = k ? R[k - 1].q1_s : tr.q0_s;
+    const double tau = std::max(t - r.t0_s, 0.0);
+    const auto st = switches::open_ramp_step(tp.on_start, r, tau, probes_[probe].th, derived_.electrical.va_floor_v);
+    tp.n = {st.v_after, st.on_after, q0 + r.gain * (linear_ ? std::min(r.window_s, tau) : st.on_time_s)};
+    tp.v0 = r.v0_v;
+    tp.slew = r.sigma_v_per_s;
+    tp.t0 = r.t0_s;
+    tp.t_end = t_end;
+    return tp;
 }
 
 void sensor_chip::trace(sc_core::sc_trace_file* tf) const
@@ -132,6 +178,7 @@ void sensor_chip::begin_frame()
     }
     mean_va_.write(derived_.electrical.v_reset_v);
     in_frame_ = true;
+    announce_open();
 }
 
 void sensor_chip::control()
@@ -180,6 +227,7 @@ void sensor_chip::control()
             const double vc = array.common_v(now_s());
             switches.open(now_s());
             if (!std::isnan(vc)) mean_va_.write(vc);
+            announce_open();
         }
     }
     if (read.event() && read.read() && in_frame_) {
@@ -241,6 +289,16 @@ void sensor_chip::mirror_segment(const Segment& s)
 {
     const kernels::AdvanceContext ctx{derived_.window_end_s(t_max_s_), derived_.electrical.va_floor_v, linear_};
     const bool transient = s.kind == Segment::Kind::transient;
+    if (s.kind == Segment::Kind::separate && array.open_tracks()) {
+        // A stretch advanced ahead: the planes' trajectory.
+        for (std::size_t i = 0; i < probes_.size(); ++i) {
+            const auto n = track_at(i, s.t1_s).n;
+            probes_[i].v = n.v;
+            probes_[i].on = n.on;
+            probes_[i].q = n.q;
+        }
+        return;
+    }
     for (auto& p : probes_) {
         kernels::NodeState n{p.v, p.on, p.q};
         kernels::advance(n, s, p.a, p.th, ctx, transient ? &array.rc_transient_end_v()(p.ny, p.nx) : nullptr);
@@ -256,10 +314,23 @@ void sensor_chip::mirror_segment(const Segment& s)
 // transient the switch model gives Va only at its end, so the display holds
 // the buffer state (transient_va draws Va).
 void sensor_chip::live(const ProbeState& p, double t, double& va, double& vpx, bool& on, double& v0, double& slew,
-                       double& t0) const
+                       double& t0, double* knot) const
 {
     Segment s = array.open_segment(t);
     s.t1_s = std::max(s.t1_s, s.t0_s);
+    if (knot) *knot = kInf;
+    if (s.kind == Segment::Kind::separate && array.open_tracks()) {
+        // Between pulses, advanced ahead: the planes' own trajectory (the solver's sub-step ramps).
+        const TrackPoint tp = track_at(p.index, s.t1_s);
+        va = tp.n.v;
+        on = tp.n.on || linear_;
+        vpx = std::max(derived_.electrical.v_reset_v - p.b * tp.n.q, derived_.electrical.vpx_floor_v);
+        v0 = tp.v0;
+        slew = tp.slew;
+        t0 = tp.t0;
+        if (knot) *knot = tp.t_end;
+        return;
+    }
     t0 = s.t0_s;
     const double dt = s.t1_s - s.t0_s;
     const double win = std::clamp(derived_.window_end_s(t_max_s_) - t0, 0.0, dt);
@@ -316,10 +387,10 @@ void sensor_chip::refresh_probes(bool schedule, const std::vector<Sample>* left)
     bool jumped = false;
     for (std::size_t i = 0; i < probes_.size(); ++i) {
         auto& p = probes_[i];
-        double va = p.va_held, vpx = p.vpx_held, v0 = 0, slew = 0, t0 = 0;
+        double va = p.va_held, vpx = p.vpx_held, v0 = 0, slew = 0, t0 = 0, knot = kInf;
         bool on = p.buf_sig->read();
         if (in_frame_) {
-            live(p, t, va, vpx, on, v0, slew, t0);
+            live(p, t, va, vpx, on, v0, slew, t0, &knot);
             p.buf_sig->write(on);
         }
         p.va_held = va;
@@ -349,7 +420,13 @@ void sensor_chip::refresh_probes(bool schedule, const std::vector<Sample>* left)
                                    derived_.electrical.buffer_delay_s;
             for (double tb : {t_clip, t_cross})
                 if (tb > t && tb < t_max_s_) next = std::min(next, tb);
+        } else if (slew < 0 && !on) {
+            // Rising between pulses (off-leakage inflow): off -> on at the rise point.
+            const double t_rise = t0 + std::max((p.th.rise_v - v0) / (-slew), 0.0) + derived_.electrical.buffer_delay_s;
+            if (t_rise > t && t_rise < t_max_s_) next = std::min(next, t_rise);
         }
+        // The end of the solver's sub-step: the slew changes there.
+        if (knot > t && knot < t_max_s_) next = std::min(next, knot);
         const auto os = array.open_segment(t);
         const bool held = os.kind == Segment::Kind::transient;
         const double g = os.gain;

@@ -66,6 +66,14 @@ public:
     void add_probe(const std::string& name, int x, int y);
     void trace(sc_core::sc_trace_file* tf) const override;
 
+    // When the open stretch starting at `now` (a GL_EN falling edge, or the
+    // frame start) will end: the next GL_EN rising edge of the frame's fixed
+    // schedule, or the readout (sc_max_time(): not known).  Set by the system
+    // from the sequencer; with it and finite switches.r_off the probes follow
+    // the off-leakage solver's own trajectory between pulses
+    // (docs/models/switch_off_leakage.md, section 4).
+    std::function<sc_core::sc_time(const sc_core::sc_time& now)> open_stretch_end;
+
     std::function<void(const AnalogFrame&)> on_analog_frame;
     // Noise and mismatch of each frame (models/noise); unset = the ideal closed form.
     std::function<kernels::FrameEffects(std::int64_t frame)> effects_for_frame;
@@ -91,9 +99,10 @@ public:
 private:
     struct ProbeState {
         std::string name;
-        int x, y;            // pixel (large photodiode)
-        int nx = 0, ny = 0;  // its Va node (pixel architecture)
-        double a, b;         // slews at gain 1 (V/s): its node's Va, its own Vpx
+        std::size_t index = 0;  // add_probe order (its watched node)
+        int x, y;               // pixel (large photodiode)
+        int nx = 0, ny = 0;     // its Va node (pixel architecture)
+        double a, b;            // slews at gain 1 (V/s): its node's Va, its own Vpx
         kernels::Thresholds th;
         // State at the end of the last closed segment (mirrors the plane pass).
         bool on;
@@ -122,8 +131,17 @@ private:
     void post_jump();
     void rc_sample();
     double transient_va(const ProbeState& p, double t) const;
-    void live(const ProbeState& p, double t, double& va, double& vpx, bool& on, double& v0, double& slew,
-              double& t0) const;
+    void live(const ProbeState& p, double t, double& va, double& vpx, bool& on, double& v0, double& slew, double& t0,
+              double* knot = nullptr) const;
+    // The probe's node at t on the track of the stretch advanced ahead (its
+    // state, the ramp in progress and when that ramp ends).
+    struct TrackPoint {
+        kernels::NodeState n;
+        bool on_start;  // buffer at the start of the ramp in progress
+        double v0, slew, t0, t_end;
+    };
+    TrackPoint track_at(std::size_t probe, double t) const;
+    void announce_open();
 
     const config::CoreConfig& cfg_;
     const kernels::DerivedParams derived_;  // built once from cfg_ (config::derive)

@@ -48,7 +48,28 @@ public:
         const rc::LeakageInputs in{&run.slew_v_per_s, P.vth_v.empty() ? nullptr : &P.vth_v,
                                    run.vth_uniform_v, run.hysteresis_v,
                                    run.va_floor_v,    run.force_on};
+        if (run.watch && run.tracks) {
+            // The watched nodes' start state, then every sub-step the planes follow.
+            open_->set_watched(*run.watch);
+            run.tracks->assign(run.watch->size(), {});
+            for (std::size_t k = 0; k < run.watch->size(); ++k) {
+                const cv::Point n = (*run.watch)[k];
+                (*run.tracks)[k].v0_v = P.va_v(n.y, n.x);
+                (*run.tracks)[k].q0_s = P.q_s(n.y, n.x);
+                (*run.tracks)[k].on0 = P.on(n.y, n.x) != 0;
+            }
+        } else if (!open_->watched_steps().empty()) {
+            open_->set_watched({});
+        }
         const rc::LeakageReport rep = open_->advance(lp, in, st);
+        if (run.watch && run.tracks)
+            for (std::size_t k = 0; k < run.watch->size(); ++k) {
+                auto& ramps = (*run.tracks)[k].ramps;
+                ramps.reserve(open_->watched_steps()[k].size());
+                for (const rc::WatchedStep& w : open_->watched_steps()[k])
+                    ramps.push_back({run.segments[std::size_t(w.stretch)].t0_s + w.t_s, w.h_s, w.gain, w.window_s,
+                                     w.v0_v, w.sigma_v_per_s, w.v1_v, w.q1_s, w.on1});
+            }
         S.substeps += rep.substeps;
         S.va_bound_v = rep.va_bound_v;
         S.max_q_error_s = std::max(S.max_q_error_s, rep.max_q_error_s);
@@ -63,11 +84,30 @@ public:
         if (!S.q_error_s.empty()) S.q_error_s.setTo(0.0);
     }
     const OpenStats* open_stats() const override { return stats_.get(); }
+    std::unique_ptr<OpenCarry> save_open() const override
+    {
+        auto c = std::make_unique<Carry>();
+        c->stats = *stats_;
+        c->stats.q_error_s = stats_->q_error_s.clone();
+        c->solver = open_->carry();
+        return c;
+    }
+    void restore_open(const OpenCarry& carry) const override
+    {
+        const auto& c = dynamic_cast<const Carry&>(carry);
+        *stats_ = c.stats;
+        stats_->q_error_s = c.stats.q_error_s.clone();
+        open_->restore(c.solver);
+    }
 
     const SwitchModel& closed_model() const { return *closed_; }
     rc::OffLeakageSolver& solver() const { return *open_; }
 
 private:
+    struct Carry final : OpenCarry {
+        OpenStats stats;
+        rc::OffLeakageSolver::Carry solver;
+    };
     std::unique_ptr<SwitchModel> closed_;
     std::unique_ptr<rc::OffLeakageSolver> open_;  // its bound and workspaces change on every stretch
     std::unique_ptr<OpenStats> stats_;

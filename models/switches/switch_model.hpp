@@ -21,10 +21,63 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace sehdr::switches {
+
+// One sub-step of a watched node between pulses: the clipped ramp the node
+// grid's planes followed, Va(τ) = max(v0 − σ·τ, VL_a) for σ > 0, v0 − σ·τ
+// otherwise, τ in [0, h], the buffer decided on it as the planes' are
+// (open_ramp_step).  Times in s from the start of integration.
+struct OpenRamp {
+    double t0_s = 0, h_s = 0, gain = 1;
+    double window_s = 0;        // on-time counts within [0, window_s) of the sub-step (s)
+    double v0_v = 0;            // Va at t0 (V)
+    double sigma_v_per_s = 0;   // σ (V/s)
+    double v1_v = 0, q1_s = 0;  // Va (V) and q (s) at the end, the planes' values
+    bool on1 = true;            // buffer at the end
+};
+
+// A watched node over one advance_open: its state at the start and its ramps, in order.
+struct OpenTrack {
+    double v0_v = 0, q0_s = 0;
+    bool on0 = true;
+    std::vector<OpenRamp> ramps;
+};
+
+// The buffer and Va after τ (0 ≤ τ ≤ h) on a ramp from buffer state `on`:
+// falling, kernels::step_segment; rising, off -> on once Va rises strictly
+// above rise_v (the off-leakage solver's decisions, rc/off_leakage.cpp).
+inline kernels::SegmentStep open_ramp_step(bool on, const OpenRamp& r, double tau_s, const kernels::Thresholds& th,
+                                           double floor_v)
+{
+    const double win = std::min(r.window_s, tau_s);
+    if (r.sigma_v_per_s >= 0.0) return kernels::step_segment(on, r.v0_v, r.sigma_v_per_s, tau_s, win, th, floor_v);
+    kernels::SegmentStep s{0.0, on, r.v0_v - r.sigma_v_per_s * tau_s};
+    const double w = std::max(win, 0.0);
+    if (on) {
+        s.on_time_s = std::min(tau_s, w);
+    } else {
+        const double tr = r.v0_v > th.rise_v ? 0.0 : (th.rise_v - r.v0_v) / (-r.sigma_v_per_s);
+        if (tr < tau_s) {
+            s.on_after = true;
+            s.on_time_s = std::max(std::min(tau_s, w) - tr, 0.0);
+        }
+    }
+    return s;
+}
+
+// Time from the ramp's start at which the buffer, in state `on` there, next
+// changes on it (s; +inf when it does not within the ramp's law).
+inline double open_ramp_switch_s(bool on, const OpenRamp& r, const kernels::Thresholds& th, double floor_v)
+{
+    if (on) return kernels::fall_crossing_s(r.v0_v, r.sigma_v_per_s, th.fall_v, floor_v);
+    if (!(r.sigma_v_per_s < 0.0)) return std::numeric_limits<double>::infinity();
+    return r.v0_v > th.rise_v ? 0.0 : (th.rise_v - r.v0_v) / (-r.sigma_v_per_s);
+}
 
 // A run of consecutive between-pulse (`separate`) segments, each with its own
 // gain, and what advancing the nodes over it needs.  Planes are the array's
@@ -39,6 +92,16 @@ struct OpenStretch {
     double hysteresis_v = 0;
     double va_floor_v = 0;  // VL_a
     bool force_on = false;  // linear test mode
+    // Optional watched nodes ((x, y), e.g. probes): when set, tracks receives
+    // one OpenTrack per node, the exact trajectory the planes followed.
+    const std::vector<cv::Point>* watch = nullptr;
+    std::vector<OpenTrack>* tracks = nullptr;
+};
+
+// What advance_open carries between calls (bounds, statistics), saved and
+// restored around a speculative advance (photodiode_array).
+struct OpenCarry {
+    virtual ~OpenCarry() = default;
 };
 
 // What an open-switch model reports of the frame in progress (zeros before
@@ -74,6 +137,9 @@ public:
     // Figures of the open-switch behaviour in the frame in progress; null when
     // the model does not act when open.
     virtual const OpenStats* open_stats() const { return nullptr; }
+    // Save / restore what advance_open carries between calls (null: nothing).
+    virtual std::unique_ptr<OpenCarry> save_open() const { return nullptr; }
+    virtual void restore_open(const OpenCarry& /*carry*/) const {}
 };
 
 // Ideal switches.

@@ -3,6 +3,6 @@
 # grid, with probes, VCD, analog dumps and the RC pulse model (one simulation
 # per TEST_CASE).
 sehdr_add_test(test_switches_system
-  SOURCES ${CMAKE_SOURCE_DIR}/testbenches/sc/system_harness.cpp test_off_leakage_system.cpp
+  SOURCES ${CMAKE_SOURCE_DIR}/testbenches/sc/system_harness.cpp test_off_leakage_system.cpp test_open_ahead.cpp
   LIBS sehdr_app)
 target_include_directories(test_switches_system PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/sc)

@@ -54,14 +54,37 @@ app::FullConfig leak_config(int w, int h, double r_off, int k = 1)
 
 struct Direct {
     cv::Mat_<double> vpx, q_px, qerr_node;
+    double va_bound_v = 0;
+};
+
+// What a composition records of a few nodes (paper pixel: node = pixel): buffer
+// transitions (time from the start of integration, state after), Va after every
+// fine step, and Va just before every pulse (the planes at each pass).
+struct NodeTrace {
+    std::vector<cv::Point> nodes;
+    std::vector<std::vector<std::pair<double, bool>>> events;
+    std::vector<std::vector<std::pair<double, double>>> va;
+    std::vector<std::vector<double>> va_at_pass;
 };
 
 // One frame from the kernels alone, on the architecture's node grid: ideal
 // pulses (every node to the mean, buffers re-decide, common ramp) and, between
 // them, either the leakage solver (`fine_dt_s` = 0) or an independent
 // fine-step midpoint integration of C dV/dt = G ΔV - C g a with the rail.
-Direct frame_from_kernels(const app::FullConfig& cfg, const cv::Mat_<double>& I, double r_off, double fine_dt_s = 0)
+Direct frame_from_kernels(const app::FullConfig& cfg, const cv::Mat_<double>& I, double r_off, double fine_dt_s = 0,
+                          NodeTrace* tr = nullptr)
 {
+    if (tr) {
+        tr->events.assign(tr->nodes.size(), {});
+        tr->va.assign(tr->nodes.size(), {});
+        tr->va_at_pass.assign(tr->nodes.size(), {});
+    }
+    auto watched = [&](int y, int x) -> int {
+        if (!tr) return -1;
+        for (std::size_t k = 0; k < tr->nodes.size(); ++k)
+            if (tr->nodes[k] == cv::Point(x, y)) return int(k);
+        return -1;
+    };
     const auto& p = cfg.core.pixel;
     const auto arch = pixel::make_architecture(p.va_share, I.cols, I.rows);
     const int W = arch->node_width(), H = arch->node_height();
@@ -90,6 +113,9 @@ Direct frame_from_kernels(const app::FullConfig& cfg, const cv::Mat_<double>& I,
             return v(y, x) <= p.va_floor_v && r < 0 ? 0.0 : r;  // held at the rail while discharging
         };
         cv::Mat_<double> mid(H, W), nv(H, W);
+        if (tr)
+            for (std::size_t w = 0; w < tr->nodes.size(); ++w)
+                tr->va[w].push_back({t0, va(tr->nodes[w].y, tr->nodes[w].x)});
         for (int k = 0; k < n; ++k) {
             const double ts = t0 + k * dt;
             const double win = std::clamp(window - ts, 0.0, dt);
@@ -113,6 +139,14 @@ Direct frame_from_kernels(const app::FullConfig& cfg, const cv::Mat_<double>& I,
                         ton = std::max(win - std::clamp((th.rise_v - v0) / (v1 - v0), 0.0, 1.0) * dt, 0.0);
                         o = true;
                     }
+                    if (const int w = watched(y, x); w >= 0) {
+                        if (o != (on(y, x) != 0)) {
+                            const double vx = o ? th.rise_v : th.fall_v;
+                            tr->events[std::size_t(w)].push_back(
+                                {ts + std::clamp((v0 - vx) / (v0 - v1), 0.0, 1.0) * dt, o});
+                        }
+                        tr->va[std::size_t(w)].push_back({ts + dt, v1});
+                    }
                     q(y, x) += ton;
                     on(y, x) = o ? 1 : 0;
                 }
@@ -127,6 +161,9 @@ Direct frame_from_kernels(const app::FullConfig& cfg, const cv::Mat_<double>& I,
         else
             sol.advance({&va, &on, &q, nullptr, &qerr}, in, {{t1 - t, 1.0, window - t}});
         if (t1 >= t_max) break;
+        if (tr)
+            for (std::size_t w = 0; w < tr->nodes.size(); ++w)
+                tr->va_at_pass[w].push_back(va(tr->nodes[w].y, tr->nodes[w].x));
         // Ideal pulse of width pw: the common node ramps at the mean slew.
         const double mean = cv::mean(va)[0];
         const double ms = cv::mean(slew)[0];
@@ -136,6 +173,12 @@ Direct frame_from_kernels(const app::FullConfig& cfg, const cv::Mat_<double>& I,
                 const bool o = kernels::decide_after_jump(on(y, x) != 0, mean, th);
                 const auto st = kernels::step_segment(o, mean, ms, te - t1, std::clamp(window - t1, 0.0, te - t1), th,
                                                       p.va_floor_v);
+                if (const int w = watched(y, x); w >= 0) {
+                    auto& ev = tr->events[std::size_t(w)];
+                    if (o != (on(y, x) != 0)) ev.push_back({t1, o});
+                    if (st.on_after != o)
+                        ev.push_back({t1 + kernels::fall_crossing_s(mean, ms, th.fall_v, p.va_floor_v), false});
+                }
                 q(y, x) += st.on_time_s;
                 on(y, x) = st.on_after;
                 va(y, x) = st.v_after;
@@ -144,6 +187,7 @@ Direct frame_from_kernels(const app::FullConfig& cfg, const cv::Mat_<double>& I,
         if (te >= t_max) break;
     }
     Direct d;
+    d.va_bound_v = sol.va_bound_v();
     d.q_px = arch->to_pixels(q).clone();
     d.qerr_node = qerr;
     kernels::compute_vpx(I, d.q_px, p.v_reset_v, p.c_px_f, p.vpx_floor_v, cfg.core.buffers.delay_s, d.vpx);
@@ -241,4 +285,103 @@ TEST_CASE("off-leakage with the RC switch model and noise runs and stays within 
     CHECK(hi <= cfg.core.pixel.v_reset_v + 0.01);
     const auto ideal = closed_form_for(cfg, I, cfg.core.sequencer.t_adj_s).vpx_v;
     CHECK(cv::norm(run.frames[1].vpx_v, ideal, cv::NORM_INF) > 2 * kLsb);
+}
+
+TEST_CASE("off-leakage probes: buffer edges and Va between pulses on the solver's trajectory, against a fine-step frame",
+          "[leakage][system][probes]")
+{
+    const int w = 24, h = 18;
+    const double r_off = 2e12;
+    const auto I = spot_scene(w, h);
+    const auto cfg = leak_config(w, h, r_off);
+    // Bright spot nodes (fall between every two pulses, slowed by the inflow of their dark
+    // neighbours), a dark neighbour and a node of the brighter right half.
+    const std::vector<std::array<int, 2>> probes = {{1, 1}, {9, 8}, {17, 0}, {2, 1}, {20, 12}};
+    NodeTrace fine_tr, direct_tr;
+    for (const auto& p : probes) fine_tr.nodes.emplace_back(p[0], p[1]);
+    direct_tr.nodes = fine_tr.nodes;
+    const auto direct = frame_from_kernels(cfg, I, r_off, 0, &direct_tr);
+    frame_from_kernels(cfg, I, r_off, 2e-7, &fine_tr);
+    const auto run = run_system(cfg, I, 1, "off_leakage_probes", probes);
+    REQUIRE(run.frames.size() >= 1);
+    const auto vcd = read_vcd(run.vcd.string());
+    const double t0 = cfg.core.sequencer.t_reset_s, t_max = cfg.core.sequencer.t_max_s;
+    const double t_adj = cfg.core.sequencer.t_adj_s;
+    auto in_frame = [&](std::uint64_t t_ps) { return t_ps * 1e-12 > t0 && t_ps * 1e-12 < t0 + t_max; };
+    double worst_dva = 0;
+    int between = 0;
+    for (std::size_t i = 0; i < probes.size(); ++i) {
+        double worst_dt = 0, ideal_dt = 0;
+        const std::string name = "chip.probe.p" + std::to_string(i);
+        CAPTURE(name);
+        const int x = probes[i][0], y = probes[i][1];
+        // Buffer transitions: the same sequence, each within the solver's on-time bound of
+        // that node (gain 1: an on-time bound is a crossing-time bound) plus the fine step.
+        std::vector<std::pair<double, bool>> model;
+        for (const auto& c : vcd.at(name + ".buf"))
+            if (in_frame(c.t)) model.push_back({c.t * 1e-12 - t0, c.value == "1"});
+        const auto& ref = fine_tr.events[i];
+        REQUIRE(model.size() == ref.size());
+        const double tol = direct.qerr_node(y, x) + 4e-7;
+        for (std::size_t k = 0; k < ref.size(); ++k) {
+            CAPTURE(k, model[k].first, ref[k].first, tol);
+            CHECK(model[k].second == ref[k].second);
+            CHECK(std::abs(model[k].first - ref[k].first) <= tol);
+            worst_dt = std::max(worst_dt, std::abs(model[k].first - ref[k].first));
+            const double ph = std::fmod(ref[k].first, t_adj);
+            if (ph > cfg.core.switches.pulse_width_s + 1e-9 && ph < t_adj - 1e-9) {
+                ++between;
+                // What a probe on its own ramp from the last pass would show (the behaviour
+                // before the solver's trajectory was followed).
+                const double t_pass = std::floor(ref[k].first / t_adj) * t_adj;
+                const double t_pass_end = t_pass > 0 ? t_pass + cfg.core.switches.pulse_width_s : 0.0;
+                const auto& fv = fine_tr.va[i];
+                const auto at = std::lower_bound(fv.begin(), fv.end(), std::pair<double, double>{t_pass_end, -9.0});
+                REQUIRE(at != fv.end());
+                REQUIRE(at->first == t_pass_end);  // the stretch's start
+                const double v_start = at->second;
+                const double a = I(y, x) / (cfg.core.pixel.m * cfg.core.pixel.c_a_f);
+                const double th = config::uniform_threshold_v(cfg.core);
+                if (!ref[k].second && a > 0)
+                    ideal_dt = std::max(ideal_dt, std::abs(t_pass_end + (v_start - th) / a - ref[k].first));
+            }
+        }
+        std::cout << "probe " << i << " (" << x << ", " << y << "): " << ref.size()
+                  << " buffer edges, max |dt| against the fine step " << worst_dt * 1e9
+                  << " ns; on its own ramp from the last pass: " << ideal_dt * 1e6 << " us\n";
+        // The bright spot nodes next to dark ones (probes 0, 1): a probe on its own ramp would date
+        // their edges 10x further off (measured 1.3 us against 14 us).  Elsewhere the leakage moves
+        // the edges by less than the model's own error inside a sub-step (first order in the change
+        // of the inflow; docs/models/switch_off_leakage.md, section 8).
+        if (i < 2) CHECK(ideal_dt > 5 * worst_dt);
+        // Va: at every pass the probe's left limit is the planes' value; between passes every
+        // record lies on the fine-step trajectory within the solver's Va bound.
+        const auto& va = vcd.at(name + ".va");
+        std::size_t pass = 0;
+        for (double tr = t_adj; tr < t_max; tr += t_adj, ++pass) {
+            const auto tick = std::uint64_t(std::llround((t0 + tr) * 1e12));
+            const auto it = std::upper_bound(va.begin(), va.end(), tick,
+                                             [](std::uint64_t t, const VcdChange& c) { return t < c.t; });
+            REQUIRE(it != va.begin());
+            REQUIRE(pass < direct_tr.va_at_pass[i].size());
+            CHECK(std::strtod(std::prev(it)->value.c_str(), nullptr) ==
+                  Approx(direct_tr.va_at_pass[i][pass]).margin(1e-9));
+        }
+        const auto& fv = fine_tr.va[i];
+        for (const auto& c : va) {
+            const double t = c.t * 1e-12 - t0;
+            if (!in_frame(c.t) || std::fmod(t, t_adj) < cfg.core.switches.pulse_width_s + 1e-6) continue;
+            const auto it = std::lower_bound(fv.begin(), fv.end(), std::pair<double, double>{t, -9.0});
+            if (it == fv.begin() || it == fv.end()) continue;
+            const auto& a = *std::prev(it);
+            const auto& b = *it;
+            const double vf = a.second + (b.second - a.second) * (t - a.first) / (b.first - a.first);
+            const double d = std::abs(std::strtod(c.value.c_str(), nullptr) - vf);
+            worst_dva = std::max(worst_dva, d);
+            CHECK(d <= direct.va_bound_v + 2e-6);
+        }
+    }
+    std::cout << between << " buffer edges between pulses; max |dVa| of the VCD against the fine step "
+              << worst_dva * 1e3 << " mV (the solver's bound " << direct.va_bound_v * 1e3 << " mV)\n";
+    CHECK(between >= 20);
 }
