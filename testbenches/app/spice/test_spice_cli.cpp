@@ -239,12 +239,27 @@ TEST_CASE("spice: finite R_off: the off-leakage solver between pulses against ng
     CHECK(j["r_off"]["r_off_ohm"].get<double>() == 5e9);
     CHECK(read_text(out / "array.cir").find("g_off=2.0000000000000001e-10") != std::string::npos);  // 1/R_off
     // The figure of docs/models/switch_off_leakage.md (section 5): Vpx and Va within 0.5 mV, integration
-    // times within 1 us (measured 0.17 mV, 1e-4 mV, 10 ns).  Buffer events are not compared: between
-    // passes a probe follows its own ramp (section 4).
+    // times and every buffer transition within 1 us (measured 0.17 mV, 1e-4 mV, 10 ns, 10 ns).  Between
+    // pulses the probes follow the solver's own trajectory (section 4), so their buffer edges are compared.
     CHECK(j["pixels"].get<int>() == 36);
-    CHECK(j["max_abs_dvpx_v"].get<double>() < 0.5e-3);
-    CHECK(j["max_abs_dva_v"].get<double>() < 0.5e-3);
-    CHECK(j["max_abs_dt_int_s"].get<double>() < 1e-6);
+    check_agreement(out, 6, 6, 0.5e-3, 1e-6);
+    const auto& ev = j["buffer_events"];
+    REQUIRE(ev["compared"].get<bool>());
+    CHECK(ev["paired_transitions"].get<int>() >= 36);  // every pixel's buffer falls at least once
+    // Most of them between pulses, where the leakage moves them (the first pulse is at 0.25 ms).
+    std::ifstream f(out / "buffer_events.csv");
+    std::string line;
+    std::getline(f, line);
+    int between = 0;
+    const double t_reset = 1e-6, t_adj = 2.5e-4, pw = 10e-6;
+    while (std::getline(f, line)) {
+        std::istringstream ls(line);
+        std::string cell;
+        for (int c = 0; c < 5; ++c) std::getline(ls, cell, ',');
+        const double ph = std::fmod(std::stod(cell) - t_reset, t_adj);
+        between += ph > pw + 1e-9 && ph < t_adj - 1e-9;
+    }
+    CHECK(between >= 20);
 }
 
 TEST_CASE("spice: buffer offset and delay")
