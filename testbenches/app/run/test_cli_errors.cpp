@@ -4,8 +4,11 @@
 #include "sc_test_support.hpp"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 using namespace sehdr::testing;
@@ -187,18 +190,22 @@ TEST_CASE("characterize: an unknown preset and a bad key are refused with nothin
     CHECK_FALSE(dir_has_files(dir / "b"));
 }
 
-TEST_CASE("CLI warning: a finite switches.r_off says what the probe traces between pulses are", "[cli]")
+TEST_CASE("CLI: a finite switches.r_off needs no probe warning: every stretch's probes follow the solver", "[cli]")
 {
-    const auto dir = scratch_dir("cli-r-off-warning");
+    const auto dir = scratch_dir("cli-r-off-probes");
     const auto cfg = dir / "config.yaml";
     write_text(cfg, small);
     const auto leaky = run_cli("run --quiet --config " + cfg.string() + " --out " + (dir / "leaky").string() +
-                               " --set switches.r_off=1e14");
+                               " --set switches.r_off=1e14 --set tuner.policy=fixed --set sequencer.t_adj=5e-3");
     INFO(leaky.output);
     CHECK(leaky.exit_code == 0);
-    CHECK_THAT(leaky.output, Catch::Contains("switches.r_off is finite: probe traces (VCD) between GL_EN pulses"));
-    const auto ideal = run_cli("run --quiet --config " + cfg.string() + " --out " + (dir / "ideal").string());
-    INFO(ideal.output);
-    CHECK(ideal.exit_code == 0);
-    CHECK_THAT(ideal.output, !Catch::Contains("switches.r_off"));
+    CHECK_THAT(leaky.output, !Catch::Contains("switches.r_off"));
+    // The probes followed the off-leakage solver's trajectory between every two pulses
+    // (docs/models/switch_off_leakage.md, section 4): the sequencer announced every stretch.
+    std::ifstream f(dir / "leaky" / "summary.json");
+    const auto j = nlohmann::json::parse(std::string(std::istreambuf_iterator<char>(f), {}));
+    const auto& ps = j.at("off_leakage").at("probe_stretches");
+    CHECK(ps.at("exact").get<int>() == j.at("gl_en_pulses").get<int>() + 1);  // every GL_EN-low stretch
+    CHECK(ps.at("undone").get<int>() == 0);
+    CHECK(ps.at("unannounced").get<int>() == 0);
 }
