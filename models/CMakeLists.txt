@@ -86,7 +86,7 @@ target_sources(sehdr_app PRIVATE app/characterize_analysis.cpp app/characterize_
   ${CMAKE_CURRENT_BINARY_DIR}/presets_embed.cpp)
 target_sources(sehdr_app PRIVATE app/redistribution_command.cpp)  # sehdr redistribution
 
-add_executable(sehdr app/main.cpp app/lazy_imgcodecs.cpp)
+add_executable(sehdr app/main.cpp app/lazy_imgcodecs.cpp app/large_array_new.cpp)
 target_link_libraries(sehdr PRIVATE sehdr_app CLI11::CLI11 ${CMAKE_DL_LIBS})
 # Start-up: image codecs load on first use (app/lazy_imgcodecs.cpp); --as-needed drops the eager dependency.
 target_link_options(sehdr PRIVATE -Wl,--as-needed)

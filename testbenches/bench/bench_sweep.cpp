@@ -41,14 +41,26 @@ nlohmann::json timing(const fs::path& run_out)
 
 // Start-up of a fresh process = loader, static initialisers and CLI (`sehdr
 // params`, a process that does nothing else) + configuration + scene +
-// elaboration of the default scenario, no start-up cache (wall clock), and the
-// same as CPU time (the run's own `startup_cpu_s`, which includes its loader).
-void BM_startup_default_qvga(benchmark::State& st)
+// elaboration of the default scenario (wall clock), and the same as CPU time
+// (the run's own `startup_cpu_s`, which includes its loader).  `cached`: with a
+// warm start-up cache, as every point after a sweep's first starts (the GNU
+// parallel and Slurm engines' points are such fresh processes).
+void startup_default_qvga(benchmark::State& st, bool cached)
 {
-    const auto out = fs::temp_directory_path() / "sehdr-bench-startup";
-    const std::string run = fmt::format("'{}' run --quiet --frames 10 --out '{}' --set output.plots=false "
-                                        "--set output.vcd= --set output.png_every=0",
-                                        SEHDR_BINARY, out.string());
+    const auto out = fs::temp_directory_path() / (cached ? "sehdr-bench-startup-cached" : "sehdr-bench-startup");
+    const auto cache = fs::temp_directory_path() / "sehdr-bench-startup-cache";
+    std::string run = fmt::format("'{}' run --quiet --frames 10 --out '{}' --set output.plots=false "
+                                  "--set output.vcd= --set output.png_every=0",
+                                  SEHDR_BINARY, out.string());
+    if (cached) {
+        fs::remove_all(cache);
+        fs::create_directories(cache);
+        run += fmt::format(" --start-cache '{}'", cache.string());
+        if (wall_of(run + " > /dev/null") < 0) {  // fills the cache
+            st.SkipWithError("sehdr failed");
+            return;
+        }
+    }
     const std::string params = fmt::format("'{}' params > /dev/null", SEHDR_BINARY);
     double run_cpu = 0, params_cpu = 0;
     double loader = 0, configure = 0, scene = 0, elaborate = 0, simulate = 0, total = 0, startup_cpu = 0;
@@ -88,8 +100,12 @@ void BM_startup_default_qvga(benchmark::State& st)
     st.counters["startup_cpu_ms"] = 1e3 * startup_cpu / n;
     st.counters["rest_ms"] = 1e3 * (total - loader - configure - scene - elaborate - simulate) / n;  // outputs, exit
     fs::remove_all(out);
+    fs::remove_all(cache);
 }
+void BM_startup_default_qvga(benchmark::State& st) { startup_default_qvga(st, false); }
+void BM_startup_default_qvga_cached(benchmark::State& st) { startup_default_qvga(st, true); }
 BENCHMARK(BM_startup_default_qvga)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);
+BENCHMARK(BM_startup_default_qvga_cached)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);
 
 void BM_sweep_efficiency_100x10(benchmark::State& st)
 {
