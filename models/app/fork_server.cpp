@@ -149,16 +149,27 @@ int open_out(const std::string& path) { return ::open(path.c_str(), O_WRONLY | O
     _exit(rc);
 }
 
+// The allocations that shape the heap, through volatile pointers: the
+// compiler may delete a malloc whose result is unused and a malloc/free pair
+// (GCC did both, which left no pool and no filler, so a child's first planes
+// took 4 kB pages below the huge region: ~500 faults a point).
+void* volatile heap_grow = nullptr;
+void* volatile heap_pool = nullptr;
+void* volatile heap_filler = nullptr;
+
 void prepare_children_heap_impl()
 {
     constexpr std::size_t reserve = std::size_t(256) << 20;  // address space, not memory
     mallopt(M_MMAP_THRESHOLD, int(reserve / 4));
     mallopt(M_TRIM_THRESHOLD, int(reserve));
     mallopt(M_TOP_PAD, int(reserve));
-    void* grow = malloc(std::size_t(1) << 20);  // extends the heap by this and the top pad
-    const auto at = reinterpret_cast<std::uintptr_t>(grow);
-    free(grow);  // untouched beyond its first page: nothing for fork to copy
-    // The huge pages start at a 2 MB boundary; below it, a pool for the
+    constexpr std::size_t grow = std::size_t(1) << 20;
+    heap_grow = malloc(grow);  // extends the heap by this and the top pad
+    const auto at = reinterpret_cast<std::uintptr_t>(heap_grow);
+    free(heap_grow);  // untouched but its first page and the top chunk's header after it
+    // The huge pages start at the first 2 MB boundary above that header (a
+    // boundary below it, half the time, left its 2 MB on 4 kB pages in every
+    // child of the server: ~500 faults a point); below it, a pool for the
     // server's own small allocations and a filler.  The filler, kept and never
     // touched, makes the children's large allocations start at the boundary;
     // the pool, freed behind the filler, keeps the server's requests out of
@@ -166,12 +177,11 @@ void prepare_children_heap_impl()
     // fault 4 kB at a time in every child: ~400 faults a point).
     constexpr std::uintptr_t huge = std::uintptr_t(2) << 20;
     constexpr std::size_t pool = std::size_t(256) << 10;
-    const auto start = (at + pool + 4096 + huge - 1) & ~(huge - 1);
-    void* pool_chunk = malloc(pool);
-    const auto pool_end = reinterpret_cast<std::uintptr_t>(pool_chunk) + pool;
-    static void* const filler = start > pool_end + 64 ? malloc(start - pool_end - 32) : nullptr;
-    (void)filler;  // kept for the server's lifetime
-    free(pool_chunk);
+    const auto start = (at + grow + 4096 + huge - 1) & ~(huge - 1);
+    heap_pool = malloc(pool);
+    const auto pool_end = reinterpret_cast<std::uintptr_t>(heap_pool) + pool;
+    if (!heap_filler && start > pool_end + 64) heap_filler = malloc(start - pool_end - 32);  // kept for good
+    free(heap_pool);
     const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
     // Only where these allocations really came from the brk heap just extended
     // (not, say, from a sanitizer's allocator elsewhere in the address space).
