@@ -7,3 +7,4 @@ sehdr_add_test(test_sweep_startup SOURCES test_sweep_startup.cpp LIBS sehdr_app)
 target_include_directories(test_sweep_startup PRIVATE ${CMAKE_SOURCE_DIR}/testbenches/sc)
 target_compile_definitions(test_sweep_startup PRIVATE SEHDR_BINARY="$<TARGET_FILE:sehdr>" SEHDR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_sweep_startup sehdr)
+sehdr_add_test(test_heap_for_planes SOURCES test_heap_for_planes.cpp LIBS sehdr_app)  # huge-page heap of forked points
