@@ -16,6 +16,7 @@ endfunction()
 # ratios measured in the same run (see bench/bench_main.cpp).
 add_executable(sehdr-bench bench/bench_main.cpp)
 target_link_libraries(sehdr-bench PRIVATE benchmark::benchmark fmt::fmt)
+target_link_libraries(sehdr-bench PRIVATE TBB::tbb)  # SEHDR_BENCH_THREADS
 set_target_properties(sehdr-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # A sanitizer build runs the test suite; its timings mean nothing (build the
 # benchmarks there by name if wanted).

@@ -13,3 +13,7 @@ add_library(sehdr_rc STATIC
 )
 target_include_directories(sehdr_rc PUBLIC ${CMAKE_SOURCE_DIR}/models)
 target_link_libraries(sehdr_rc PUBLIC opencv_core sehdr_config PRIVATE fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
+# The off-leakage solver's branch-free row loops select between cases that
+# divide: without FP-trap semantics (no value changes: no reassociation, no
+# contraction) the compiler may evaluate both and vectorise them.
+set_source_files_properties(off_leakage.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

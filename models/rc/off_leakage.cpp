@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <type_traits>
 
@@ -14,6 +15,13 @@ namespace sehdr::rc {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Rows per parallel block.  The predictor's two halo rows are recomputed per
+// block, but a block's rows of the ~12 planes must stay in L2 between the
+// predictor and the corrector: 32-row blocks (QVGA: 1 MB) measured slower
+// than 8-row ones.  Sums are kept per kernels::kRowsPerBlock group whatever
+// the block length (for_blocks).
+constexpr int kBlockRows = kernels::kRowsPerBlock;
 
 // Time average over [0, h] of the clipped ramp v(t) = max(v0 − σ·t, floor)
 // (σ ≤ 0: rising, never clipped).
@@ -66,6 +74,82 @@ inline kernels::SegmentStep step_ramp(bool on, double v0, double sigma, double h
         }
     }
     return r;
+}
+
+// The predictor's ramp_avg over a row, branch-free (every case evaluated,
+// then selected: the same arithmetic as ramp_avg) so that it vectorises.
+void predictor_row(int W, const double* __restrict vp, const double* __restrict ap, const double* __restrict d,
+                   double* __restrict ws, double g, double h, double fl)
+{
+    for (int x = 0; x < W; ++x) {
+        const double v0 = vp[x], sigma = g * ap[x] - d[x];
+        const double lin = v0 - sigma * h;
+        const double t_hit = (v0 - fl) / sigma;
+        const double clipped = (0.5 * (v0 + fl) * t_hit + fl * (h - t_hit)) / h;
+        const double linear = v0 - 0.5 * sigma * h;
+        const bool falls = sigma > 0.0;
+        ws[x] = !falls ? linear : !(v0 > fl) ? fl : lin >= fl ? linear : clipped;
+    }
+}
+
+// The corrector's common cases, one row in one branch-free loop that the
+// compiler vectorises: a falling ramp that either stays above the rail with a
+// buffer that does not switch within the sub-step, or sits at the rail with
+// its buffer off; the same arithmetic as step_ramp, ramp_avg and
+// ramp_abs_dev_integral for these cases.  fast[x] says which nodes it took;
+// the others keep q, tint and buffer state here (+0, an unconditional store:
+// x + 0 = x for every q ≥ 0) and are done in full by the caller.  cl[x] is
+// every node's charge lost at the rail (0 if none).
+struct CommonRamp {
+    double g, h, floor_v, win, w_on, fall_uniform_v, half_hyst;
+};
+
+template <bool kVth, bool kTint, bool kForced>
+void common_ramp_row(int W, const double* __restrict v0p, const double* __restrict ws, const double* __restrict ap,
+                     const double* __restrict d, const double* __restrict vthp, const double* __restrict cp,
+                     const std::uint8_t* __restrict onp, double* __restrict qp, double* __restrict tp,
+                     double* __restrict vp, double* __restrict sg, double* __restrict wd, double* __restrict up,
+                     double* __restrict iup, double* __restrict cl, std::uint8_t* __restrict fast, const CommonRamp k)
+{
+    const double g = k.g, h = k.h, fl = k.floor_v;
+    for (int x = 0; x < W; ++x) {
+        const double fall = kVth ? vthp[x] - k.half_hyst : k.fall_uniform_v;
+        const double v0 = v0p[x], wsx = ws[x];
+        const double sigma = g * ap[x] - d[x];
+        const double lin = v0 - sigma * h;
+        const double v1 = std::max(lin, fl);
+        const bool on = onp[x] != 0;
+        // Bitwise, not short-circuit: no branch in the loop.
+        const bool above = v0 > fl;
+        const bool ok = (sigma > 0.0) & ((above & (lin >= fl) & (!on | !(lin < fall))) | (!above & !on));
+        const double ton = kForced ? k.win : (on ? k.w_on : 0.0);
+        const double a0 = v0 - wsx, b0 = lin - wsx;
+        const double same_sign = 0.5 * h * std::abs(a0 + b0);
+        const double sign_change = 0.5 * h * (a0 * a0 + b0 * b0) / std::abs(a0 - b0);
+        const double lin_dev = ((a0 >= 0) == (b0 >= 0)) ? same_sign : sign_change;
+        qp[x] += ok ? g * ton : 0.0;
+        if constexpr (kTint) tp[x] += ok ? ton : 0.0;
+        vp[x] = v1;
+        sg[x] = sigma;
+        // ramp_avg: v0 − σh/2 above the rail, the rail at it (where v0 − σh/2 < VL_a).
+        wd[x] = std::max(v0 - 0.5 * sigma * h, fl) - wsx;
+        up[x] = std::max(std::abs(a0), std::abs(v1 - wsx));
+        iup[x] = above ? lin_dev : h * std::abs(fl - wsx);
+        const double c = cp[x];
+        cl[x] = lin < fl ? c * (fl - lin) : 0.0;
+        fast[x] = ok ? 1 : 0;
+    }
+}
+
+// Calls f(std::true_type{}) or f(std::false_type{}): a loop-invariant case
+// compiled as its own loop instead of tested per node.
+template <class F>
+inline void with_flag(bool b, F&& f)
+{
+    if (b)
+        f(std::true_type{});
+    else
+        f(std::false_type{});
 }
 
 }  // namespace
@@ -140,7 +224,9 @@ LeakageReport OffLeakageSolver::advance(const LeakagePlanes& P, const LeakageInp
             // On-time counts inside [0, window_s) of the stretch.
             const double off = (k == n - 1) ? st.duration_s - h : k * h;
             const Sub s{h, st.gain, std::clamp(st.window_s - off, 0.0, h)};
-            if (coupled())
+            if (coupled() && opt_.rail_shortcut && grid_at_rail(P, in, s.gain))
+                rail_substep(P, in, s, rep);
+            else if (coupled())
                 substep(P, in, s, rep);
             else
                 uncoupled(P, in, s, rep);
@@ -185,19 +271,19 @@ void OffLeakageSolver::uncoupled(const LeakagePlanes& P, const LeakageInputs& in
     }
 }
 
-// Rows [r0, r1) of the deterministic row-block split (kernels::kRowsPerBlock):
-// every stage below writes only its own rows and reads the 3-row stencil of
-// planes finished by the previous stage, so the result does not depend on the
-// thread count; sums are added per block, in block order.
+// Rows [r0, r1) of the deterministic row-block split (kBlockRows): every
+// stage below writes only its own rows and reads the 3-row stencil of planes
+// finished by the previous stage, so the result does not depend on the thread
+// count.  Sums are kept per group of kernels::kRowsPerBlock rows, added in row
+// order within a group and in group order at the end.
 template <class Body>
 void OffLeakageSolver::for_blocks(Body body) const
 {
-    const int H = net_.height, nb = (H + kernels::kRowsPerBlock - 1) / kernels::kRowsPerBlock;
+    const int H = net_.height, nb = (H + kBlockRows - 1) / kBlockRows;
     tbb::parallel_for(
         tbb::blocked_range<int>(0, nb, 1),
         [&](const tbb::blocked_range<int>& r) {
-            for (int b = r.begin(); b != r.end(); ++b)
-                body(b, b * kernels::kRowsPerBlock, std::min(H, (b + 1) * kernels::kRowsPerBlock));
+            for (int b = r.begin(); b != r.end(); ++b) body(b, b * kBlockRows, std::min(H, (b + 1) * kBlockRows));
         },
         tbb::simple_partitioner());
 }
@@ -256,22 +342,171 @@ void OffLeakageSolver::inflow_row(const double* up, const double* r, const doubl
         row(F{}, F{});
 }
 
+bool OffLeakageSolver::grid_at_rail(const LeakagePlanes& P, const LeakageInputs& in, double gain) const
+{
+    const double fl = in.va_floor_v;
+    if (!std::isfinite(fl)) return false;
+    std::uint64_t fl_bits;
+    std::memcpy(&fl_bits, &fl, sizeof fl);
+    for (int y = 0; y < net_.height; ++y) {
+        const double* vp = (*P.va_v)[y];
+        const double* ap = (*in.slew_v_per_s)[y];
+        const std::uint8_t* onp = (*P.on)[y];
+        bool all = true;
+        for (int x = 0; x < net_.width; ++x) {
+            std::uint64_t v_bits;
+            std::memcpy(&v_bits, &vp[x], sizeof v_bits);
+            all &= (v_bits == fl_bits) & (gain * ap[x] > 0.0) & (onp[x] == 0);
+        }
+        if (!all) return false;
+    }
+    return true;
+}
+
+void OffLeakageSolver::rail_substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep)
+{
+    // The whole grid at the rail (grid_at_rail): the network carries no
+    // current, so substep() finds d = 0 and W̄* = VL_a, then σ_i = g·a_i, every
+    // node held at the rail with its buffer off, W̄ − W̄* = u = U = 0, ∫r = R =
+    // Q = 0, every error contribution 0 and e(t1) = e(t0) + third.  What is
+    // left is done here in one pass with the same arithmetic (the same values
+    // bit for bit, tested): the on-time counters (forced-on buffers), the
+    // charge sums, the on-time bound and the new Va (VL_a again).
+    const int W = net_.width, H = net_.height;
+    const double h = s.h, g = s.gain, fl = in.va_floor_v, win = s.win, hyst = in.hysteresis_v;
+    const double e0 = e_bound_v_;
+    const double ton = in.force_on ? win : 0.0;
+    const double r_max = 0.0;
+    const double kh = 2.0 * kappa_ * h;
+    const double third =
+        std::max(2.0 * kappa_ * r_max * ((std::expm1(kh) - kh) / (4.0 * kappa_ * kappa_) - 0.5 * h * h), 0.0);
+    const double delta = e0 + (0.0 + 0.0) + third;  // e0 + (Q_i + loc2) + third, Q_i = loc2 = 0
+    const bool qbound = P.q_error_s && !in.force_on;
+    if (qbound && (ambiguous_.rows != H || ambiguous_.cols != W))
+        ambiguous_ = cv::Mat_<std::uint8_t>(H, W, std::uint8_t(0));
+    const int ng = (H + kernels::kRowsPerBlock - 1) / kernels::kRowsPerBlock;
+    part_.assign(std::size_t(ng), Part{});
+    if (c_row_.size() != std::size_t(W)) c_row_.assign(std::size_t(W), net_.c_a_f);
+    const kernels::Thresholds th_u = kernels::make_thresholds(in.vth_uniform_v, hyst);
+    for_blocks([&](int, int r0, int r1) {
+        for (int y = r0; y < r1; ++y) {
+            Part& pt = part_[std::size_t(y / kernels::kRowsPerBlock)];
+            double* vp = (*P.va_v)[y];
+            double* qp = (*P.q_s)[y];
+            double* tp = P.tint_s ? (*P.tint_s)[y] : nullptr;
+            const double* ap = (*in.slew_v_per_s)[y];
+            const double* cp = net_.c_a_plane.empty() ? c_row_.data() : net_.c_a_plane[y];
+            double* qe = qbound ? (*P.q_error_s)[y] : nullptr;
+            std::uint8_t* amb = qbound ? ambiguous_[y] : nullptr;
+            const double* vthp = in.vth_v ? (*in.vth_v)[y] : nullptr;
+            // Counters and the new Va (one vectorisable loop), then the charge
+            // sums in x order.
+            for (int x = 0; x < W; ++x) {
+                qp[x] += g * ton;
+                if (tp) tp[x] += ton;
+                vp[x] = std::max(fl - g * ap[x] * h, fl);  // v0 = VL_a, σ_i = g·a_i
+            }
+            double photo = pt.photo, clipped = pt.clipped;
+            for (int x = 0; x < W; ++x) {
+                const double c = cp[x];
+                photo += c * g * ap[x] * h;
+                const double lin = fl - g * ap[x] * h;
+                if (lin < fl) clipped += c * (fl - lin);
+            }
+            pt.photo = photo;
+            pt.clipped = clipped;
+            if (!qbound) continue;
+            // On-time bound: v0 = v1 = VL_a for every node, so with a uniform
+            // threshold "near" and "in band" are the same for the whole row.
+            auto node = [&](int x, const kernels::Thresholds& th, bool near, bool in_band) {
+                if (amb[x]) {
+                    qe[x] += g * win;
+                } else if (near) {
+                    const double sgm = std::abs(g * ap[x]);
+                    qe[x] +=
+                        g * (sgm > 0 ? std::min(win, 2.0 * delta / sgm * (th.fall_v == th.rise_v ? 1.0 : 2.0)) : win);
+                }
+                amb[x] = ((amb[x] || near) && in_band) ? 1 : 0;
+            };
+            auto near_of = [&](const kernels::Thresholds& th) {
+                const double lo = std::min(fl, fl) - delta, hi = std::max(fl, fl) + delta;
+                return (lo <= th.fall_v && th.fall_v <= hi) || (lo <= th.rise_v && th.rise_v <= hi);
+            };
+            auto in_band_of = [&](const kernels::Thresholds& th) {
+                return fl >= th.fall_v - delta && fl <= th.rise_v + delta;
+            };
+            if (vthp) {
+                for (int x = 0; x < W; ++x) {
+                    const kernels::Thresholds th = kernels::make_thresholds(vthp[x], hyst);
+                    node(x, th, near_of(th), in_band_of(th));
+                }
+            } else {
+                const bool near = near_of(th_u), in_band = in_band_of(th_u);
+                for (int x = 0; x < W; ++x) node(x, th_u, near, in_band);
+            }
+        }
+    });
+    const double local_max = 0.0;
+    for (const Part& pt : part_) {
+        rep.photo_charge_c += pt.photo;
+        rep.clipped_charge_c += pt.clipped;
+    }
+    e_bound_v_ = e0 + local_max + third;
+}
+
+void OffLeakageSolver::neighbour_sum_row(const double* up, const double* r, const double* dn, double* o) const
+{
+    // r_i + left + right + up + down, in that order (a missing neighbour adds nothing).
+    const int W = net_.width;
+    auto row = [&](auto has_up, auto has_dn) {
+        auto tail = [&](int x, double t) {
+            if constexpr (decltype(has_up)::value) t += up[x];
+            if constexpr (decltype(has_dn)::value) t += dn[x];
+            return t;
+        };
+        if (W == 1) {
+            o[0] = tail(0, r[0]);
+            return;
+        }
+        o[0] = tail(0, r[0] + r[1]);
+        for (int x = 1; x + 1 < W; ++x) o[x] = tail(x, (r[x] + r[x - 1]) + r[x + 1]);
+        o[W - 1] = tail(W - 1, r[W - 1] + r[W - 2]);
+    };
+    using T = std::true_type;
+    using F = std::false_type;
+    if (up && dn)
+        row(T{}, T{});
+    else if (up)
+        row(T{}, F{});
+    else if (dn)
+        row(F{}, T{});
+    else
+        row(F{}, F{});
+}
+
 void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep)
 {
     // The method of the header comment in three sweeps over memory, each row
     // computed from its 3-row stencil of the previous sweep's planes, rows in
     // parallel: 1.+2. predictor (with halo rows per block) and corrector with
     // the buffers, 3. residual integrals and sups, 4. error contributions and
-    // the on-time bound.
+    // the on-time bound.  The loop-invariant cases (threshold plane,
+    // integration-time plane, forced-on buffers, on-time bound) are compiled
+    // as separate loops (with_flag).
     const int W = net_.width, H = net_.height;
-    const double h = s.h, g = s.gain, fl = in.va_floor_v;
+    const double h = s.h, g = s.gain, fl = in.va_floor_v, win = s.win, hyst = in.hysteresis_v;
     cv::Mat_<double>& va = *P.va_v;
     const cv::Mat_<double>& a = *in.slew_v_per_s;
     const double e0 = e_bound_v_;
     for (cv::Mat_<double>* m : {&v1_, &d_, &wstar_, &wbar_, &u_, &iu_, &q_, &sig_, &rsup_}) m->create(H, W);
-    const int nb = (H + kernels::kRowsPerBlock - 1) / kernels::kRowsPerBlock;
-    part_.assign(std::size_t(nb), Part{});
+    const int ng = (H + kernels::kRowsPerBlock - 1) / kernels::kRowsPerBlock;
+    const int nb = (H + kBlockRows - 1) / kBlockRows;
+    part_.assign(std::size_t(ng), Part{});
     auto& part = part_;
+    // Per row block: W̄* of the rows above and below it and two scratch rows.
+    halo_.resize(std::size_t(nb) * 4 * std::size_t(W));
+    if (c_row_.size() != std::size_t(W)) c_row_.assign(std::size_t(W), net_.c_a_f);
+    auto scratch = [&](int b) { return &halo_[std::size_t(b) * 4 * std::size_t(W)]; };
 
     // 1.+2. in one sweep per row block.  1. Predictor: own clipped ramp at the
     // inflow of the sub-step start, for the block's rows and, into the block's
@@ -279,73 +514,87 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
     // what the neighbouring block computes): the corrector's stencil then
     // never waits for another block.  The new Va goes to v1_ (the predictors
     // of other blocks still read the old one); sweep 4 copies it back.
-    halo_.resize(std::size_t(nb) * 3 * std::size_t(W));
     auto predict_row = [&](int y, double* ws, double* dtmp) {
         inflow_row(va, y, dtmp);
         const double* vp = va[y];
         const double* ap = a[y];
-        for (int x = 0; x < W; ++x) ws[x] = ramp_avg(vp[x], g * ap[x] - dtmp[x], h, fl);
+        predictor_row(W, vp, ap, dtmp, ws, g, h, fl);
     };
     // 2. Corrector: inflow on the averages, exact ramp per node.  wbar_ <- W̄ − W̄*.
-    const kernels::Thresholds th_u = kernels::make_thresholds(in.vth_uniform_v, in.hysteresis_v);
-    for_blocks([&](int b, int r0, int r1) {
-        Part& pt = part[std::size_t(b)];
-        double* ws_up = &halo_[std::size_t(b) * 3 * std::size_t(W)];
-        double* ws_dn = ws_up + W;
-        double* dtmp = ws_dn + W;
-        for (int y = r0; y < r1; ++y) predict_row(y, wstar_[y], d_[y]);
-        if (r0 > 0) predict_row(r0 - 1, ws_up, dtmp);
-        if (r1 < H) predict_row(r1, ws_dn, dtmp);
-        for (int y = r0; y < r1; ++y) {
-            double* d = d_[y];
-            const double* wup = y == 0 ? nullptr : y == r0 ? ws_up : wstar_[y - 1];
-            const double* wdn = y + 1 == H ? nullptr : y + 1 == r1 ? ws_dn : wstar_[y + 1];
-            inflow_row(wup, wstar_[y], wdn, y, d);
-            double* vp = v1_[y];
-            std::uint8_t* onp = (*P.on)[y];
-            double* qp = (*P.q_s)[y];
-            double* tp = P.tint_s ? (*P.tint_s)[y] : nullptr;
-            const double* vthp = in.vth_v ? (*in.vth_v)[y] : nullptr;
-            const double* ap = a[y];
-            const double* v0p = va[y];
-            const double* ws = wstar_[y];
-            double* sg = sig_[y];
-            double* wd = wbar_[y];
-            double* up = u_[y];
-            double* iup = iu_[y];
-            const double* cp = net_.c_a_plane.empty() ? nullptr : net_.c_a_plane[y];
-            // The charge sums in locals (in x order): through pt they would be
-            // stored and reloaded every node (the planes may alias).
-            double photo = pt.photo, clipped = pt.clipped;
-            for (int x = 0; x < W; ++x) {
-                const kernels::Thresholds th = vthp ? kernels::make_thresholds(vthp[x], in.hysteresis_v) : th_u;
-                const double v0 = v0p[x];
-                const double sigma = g * ap[x] - d[x];
-                const kernels::SegmentStep r = step_ramp(onp[x] != 0, v0, sigma, h, s.win, th, fl);
-                const double ton = in.force_on ? s.win : r.on_time_s;
-                qp[x] += g * ton;
-                if (tp) tp[x] += ton;
-                const double c = cp ? cp[x] : net_.c_a_f;
-                photo += c * g * ap[x] * h;
-                const double lin = v0 - sigma * h;
-                if (lin < fl) clipped += c * (fl - lin);
-                onp[x] = r.on_after ? 1 : 0;
-                vp[x] = r.v_after;
-                sg[x] = sigma;
-                wd[x] = ramp_avg(v0, sigma, h, fl) - ws[x];
-                up[x] = std::max(std::abs(v0 - ws[x]), std::abs(r.v_after - ws[x]));
-                iup[x] = ramp_abs_dev_integral(v0, sigma, h, fl, ws[x]);
+    const kernels::Thresholds th_u = kernels::make_thresholds(in.vth_uniform_v, hyst);
+    const double half_hyst = 0.5 * hyst, w_on = std::max(win, 0.0);
+    fast_.resize(std::size_t(nb) * std::size_t(W));
+    auto correct = [&](auto has_vth, auto has_tint, auto forced) {
+        constexpr bool kVth = decltype(has_vth)::value, kTint = decltype(has_tint)::value;
+        constexpr bool kForced = decltype(forced)::value;
+        for_blocks([&](int b, int r0, int r1) {
+            double* ws_up = scratch(b);
+            double* ws_dn = ws_up + W;
+            double* d = ws_dn + W;
+            for (int y = r0; y < r1; ++y) predict_row(y, wstar_[y], d);
+            if (r0 > 0) predict_row(r0 - 1, ws_up, d);
+            if (r1 < H) predict_row(r1, ws_dn, d);
+            for (int y = r0; y < r1; ++y) {
+                Part& pt = part[std::size_t(y / kernels::kRowsPerBlock)];
+                const double* wup = y == 0 ? nullptr : y == r0 ? ws_up : wstar_[y - 1];
+                const double* wdn = y + 1 == H ? nullptr : y + 1 == r1 ? ws_dn : wstar_[y + 1];
+                inflow_row(wup, wstar_[y], wdn, y, d);
+                double* vp = v1_[y];
+                std::uint8_t* onp = (*P.on)[y];
+                double* qp = (*P.q_s)[y];
+                double* tp = kTint ? (*P.tint_s)[y] : nullptr;
+                const double* vthp = kVth ? (*in.vth_v)[y] : nullptr;
+                const double* ap = a[y];
+                const double* v0p = va[y];
+                const double* ws = wstar_[y];
+                double* sg = sig_[y];
+                double* wd = wbar_[y];
+                double* up = u_[y];
+                double* iup = iu_[y];
+                const double* cp = net_.c_a_plane.empty() ? c_row_.data() : net_.c_a_plane[y];
+                std::uint8_t* fast = &fast_[std::size_t(b) * std::size_t(W)];
+                // 2a. The common case in one vectorisable loop (common_ramp_row);
+                // 2b. the charge sums (in x order, in locals: through pt they would
+                // be stored and reloaded every node, the planes may alias) and every
+                // other node: rail, rising ramps, buffer crossings.
+                double* cl = d + W;
+                common_ramp_row<kVth, kTint, kForced>(W, v0p, ws, ap, d, vthp, cp, onp, qp, tp, vp, sg, wd, up, iup, cl,
+                                                      fast, CommonRamp{g, h, fl, win, w_on, th_u.fall_v, half_hyst});
+                double photo = pt.photo, clipped = pt.clipped;
+                for (int x = 0; x < W; ++x) {
+                    const double c = cp[x];
+                    photo += c * g * ap[x] * h;
+                    clipped += cl[x];  // + 0 where nothing clipped
+                    if (fast[x]) continue;
+                    kernels::Thresholds th = th_u;
+                    if constexpr (kVth) th = kernels::make_thresholds(vthp[x], hyst);
+                    const double v0 = v0p[x];
+                    const double sigma = g * ap[x] - d[x];
+                    const double wsx = ws[x];
+                    const kernels::SegmentStep r = step_ramp(onp[x] != 0, v0, sigma, h, win, th, fl);
+                    const double ton = kForced ? win : r.on_time_s;
+                    qp[x] += g * ton;
+                    if constexpr (kTint) tp[x] += ton;
+                    onp[x] = r.on_after ? 1 : 0;
+                    vp[x] = r.v_after;
+                    wd[x] = ramp_avg(v0, sigma, h, fl) - wsx;
+                    up[x] = std::max(std::abs(v0 - wsx), std::abs(r.v_after - wsx));
+                    iup[x] = ramp_abs_dev_integral(v0, sigma, h, fl, wsx);
+                }
+                pt.photo = photo;
+                pt.clipped = clipped;
             }
-            pt.photo = photo;
-            pt.clipped = clipped;
-        }
+        });
+    };
+    with_flag(in.vth_v != nullptr, [&](auto kv) {
+        with_flag(P.tint_s != nullptr, [&](auto kt) { with_flag(in.force_on, [&](auto kf) { correct(kv, kt, kf); }); });
     });
 
     // 3. ∫r_i = h·d_i (signed, closed form); sup R_i = inflow(u)_i + 2κ_i·u_i ≥ |r_i(t)|;
     //    integral Q_i = inflow(U)_i + 2κ_i·U_i ≥ ∫|r_i|.
-    for_blocks([&](int b, int r0, int r1) {
-        Part& pt = part[std::size_t(b)];
+    for_blocks([&](int, int r0, int r1) {
         for (int y = r0; y < r1; ++y) {
+            Part& pt = part[std::size_t(y / kernels::kRowsPerBlock)];
             inflow_row(wbar_, y, d_[y]);
             double* rs = rsup_[y];
             double* qq = q_[y];
@@ -377,76 +626,78 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
     const bool qbound = P.q_error_s && !in.force_on;
     if (qbound && (ambiguous_.rows != H || ambiguous_.cols != W))
         ambiguous_ = cv::Mat_<std::uint8_t>(H, W, std::uint8_t(0));
-    for_blocks([&](int b, int r0, int r1) {
-        Part& pt = part[std::size_t(b)];
-        for (int y = r0; y < r1; ++y) {
-            const double* qq = q_[y];
-            const double* qu = y > 0 ? q_[y - 1] : nullptr;
-            const double* qd = y + 1 < H ? q_[y + 1] : nullptr;
-            const double* kp = kappa_i_[y];
-            double* v0p = va[y];  // old Va; replaced by the new one after the row
-            const double* v1p = v1_[y];
-            const double* sg = sig_[y];
-            const double* rs = rsup_[y];
-            const double* d = d_[y];
-            double* qe = qbound ? (*P.q_error_s)[y] : nullptr;
-            std::uint8_t* amb = qbound ? ambiguous_[y] : nullptr;
-            const double* vthp = in.vth_v ? (*in.vth_v)[y] : nullptr;
-            double lm = pt.local_max;
-            for (int x = 0; x < W; ++x) {
-                const double kap = kp[x];
-                double qn = qq[x];
-                if (x > 0) qn += qq[x - 1];
-                if (x + 1 < W) qn += qq[x + 1];
-                if (qu) qn += qu[x];
-                if (qd) qn += qd[x];
-                const double loc2 = 2.0 * kap * h * qn;
-                const double v0 = v0p[x], v1 = v1p[x];
-                // Rail.  A node the model holds at the rail at t1 whose exact fall
-                // rate stays positive (σ_i − R_i − 2κ_i·e_prov > 0) is at the rail at
-                // t1 too once its exact unclipped continuation, within
-                // e0 + Q_i + loc2 + third of the model's lin = v0 − σ_i·h, is below it:
-                // |e_i(t1)| ≤ max(0, lin − VL_a + e0 + Q_i + loc2 + third).  Other
-                // nodes that may touch the rail: the projection is 1-Lipschitz, first
-                // order in ∫|r_i|.  The rest: the signed Duhamel term.
-                const double lin = v0 - sg[x] * h;
-                const bool falls = sg[x] - rs[x] - 2.0 * kap * e_prov > 0.0;
-                double contrib;
-                if (!(v1 > fl) && falls)
-                    contrib = std::max(0.0, qq[x] + loc2 - (fl - lin));
-                else if (!(std::min(v0, v1) - (e0 + qq[x] + loc2 + third) > fl)) {
-                    if (falls)
-                        // The model stays above the rail: either the exact node does
-                        // too (signed Duhamel term) or it reached the rail and stays
-                        // there (|e_i(t1)| = v1 − VL_a).
-                        contrib = std::max(h * std::abs(d[x]) + loc2, v1 - fl - e0 - third);
-                    else
-                        contrib = qq[x] + loc2;
-                } else {
-                    contrib = h * std::abs(d[x]) + loc2;
+    auto bound = [&](auto has_vth, auto has_qbound) {
+        constexpr bool kVth = decltype(has_vth)::value, kQbound = decltype(has_qbound)::value;
+        for_blocks([&](int b, int r0, int r1) {
+            double* qns = scratch(b);
+            for (int y = r0; y < r1; ++y) {
+                Part& pt = part[std::size_t(y / kernels::kRowsPerBlock)];
+                const double* qq = q_[y];
+                neighbour_sum_row(y > 0 ? q_[y - 1] : nullptr, qq, y + 1 < H ? q_[y + 1] : nullptr, qns);
+                const double* kp = kappa_i_[y];
+                double* v0p = va[y];  // old Va; replaced by the new one after the row
+                const double* v1p = v1_[y];
+                const double* sg = sig_[y];
+                const double* rs = rsup_[y];
+                const double* d = d_[y];
+                double* qe = kQbound ? (*P.q_error_s)[y] : nullptr;
+                std::uint8_t* amb = kQbound ? ambiguous_[y] : nullptr;
+                const double* vthp = kVth ? (*in.vth_v)[y] : nullptr;
+                double lm = pt.local_max;
+                for (int x = 0; x < W; ++x) {
+                    const double kap = kp[x];
+                    const double loc2 = 2.0 * kap * h * qns[x];
+                    const double v0 = v0p[x], v1 = v1p[x];
+                    // Rail.  A node the model holds at the rail at t1 whose exact fall
+                    // rate stays positive (σ_i − R_i − 2κ_i·e_prov > 0) is at the rail at
+                    // t1 too once its exact unclipped continuation, within
+                    // e0 + Q_i + loc2 + third of the model's lin = v0 − σ_i·h, is below it:
+                    // |e_i(t1)| ≤ max(0, lin − VL_a + e0 + Q_i + loc2 + third).  Other
+                    // nodes that may touch the rail: the projection is 1-Lipschitz, first
+                    // order in ∫|r_i|.  The rest: the signed Duhamel term.
+                    const double lin = v0 - sg[x] * h;
+                    const bool falls = sg[x] - rs[x] - 2.0 * kap * e_prov > 0.0;
+                    double contrib;
+                    if (!(v1 > fl) && falls)
+                        contrib = std::max(0.0, qq[x] + loc2 - (fl - lin));
+                    else if (!(std::min(v0, v1) - (e0 + qq[x] + loc2 + third) > fl)) {
+                        if (falls)
+                            // The model stays above the rail: either the exact node does
+                            // too (signed Duhamel term) or it reached the rail and stays
+                            // there (|e_i(t1)| = v1 − VL_a).
+                            contrib = std::max(h * std::abs(d[x]) + loc2, v1 - fl - e0 - third);
+                        else
+                            contrib = qq[x] + loc2;
+                    } else {
+                        contrib = h * std::abs(d[x]) + loc2;
+                    }
+                    lm = std::max(lm, contrib);
+                    if constexpr (kQbound) {
+                        // Buffer on-time: within the sub-step the exact node lies within
+                        // delta of the model ramp.
+                        kernels::Thresholds th = th_u;
+                        if constexpr (kVth) th = kernels::make_thresholds(vthp[x], hyst);
+                        const double delta = e0 + (qq[x] + loc2) + third;
+                        const double lo = std::min(v0, v1) - delta, hi = std::max(v0, v1) + delta;
+                        const bool near = (lo <= th.fall_v && th.fall_v <= hi) || (lo <= th.rise_v && th.rise_v <= hi);
+                        if (amb[x]) {
+                            qe[x] += g * win;
+                        } else if (near) {
+                            const double sgm = std::abs(sg[x]);
+                            qe[x] +=
+                                g * (sgm > 0 ? std::min(win, 2.0 * delta / sgm * (th.fall_v == th.rise_v ? 1.0 : 2.0))
+                                             : win);
+                        }
+                        const bool in_band = v1 >= th.fall_v - delta && v1 <= th.rise_v + delta;
+                        amb[x] = ((amb[x] || near) && in_band) ? 1 : 0;
+                    }
                 }
-                lm = std::max(lm, contrib);
-                if (!qbound) continue;
-                // Buffer on-time: within the sub-step the exact node lies within
-                // delta of the model ramp.
-                const kernels::Thresholds th = vthp ? kernels::make_thresholds(vthp[x], in.hysteresis_v) : th_u;
-                const double delta = e0 + (qq[x] + loc2) + third;
-                const double lo = std::min(v0, v1) - delta, hi = std::max(v0, v1) + delta;
-                const bool near = (lo <= th.fall_v && th.fall_v <= hi) || (lo <= th.rise_v && th.rise_v <= hi);
-                if (amb[x]) {
-                    qe[x] += g * s.win;
-                } else if (near) {
-                    const double sgm = std::abs(sg[x]);
-                    qe[x] += g * (sgm > 0 ? std::min(s.win, 2.0 * delta / sgm * (th.fall_v == th.rise_v ? 1.0 : 2.0))
-                                          : s.win);
-                }
-                const bool in_band = v1 >= th.fall_v - delta && v1 <= th.rise_v + delta;
-                amb[x] = ((amb[x] || near) && in_band) ? 1 : 0;
+                pt.local_max = lm;
+                std::copy(v1p, v1p + W, v0p);
             }
-            pt.local_max = lm;
-            std::copy(v1p, v1p + W, v0p);
-        }
-    });
+        });
+    };
+    with_flag(in.vth_v != nullptr, [&](auto kv) { with_flag(qbound, [&](auto kq) { bound(kv, kq); }); });
     double local_max = 0;
     for (const Part& pt : part) {
         rep.photo_charge_c += pt.photo;

@@ -108,6 +108,10 @@ struct OffLeakageOptions {
     // Largest sub-step as a fraction of 1/κ (κ = max_i Σ_j G_ij/C_i: the
     // fastest node's leakage rate, 4/(R_off·C_a) for a uniform grid).
     double max_step_rel = 0.05;
+    // Sub-steps that start with the whole grid at the rail (no current in the
+    // network) take a one-pass shortcut with the same results bit for bit;
+    // false forces the general path (tests compare the two).
+    bool rail_shortcut = true;
 };
 
 class OffLeakageSolver {
@@ -139,6 +143,11 @@ private:
     void inflow_row(const cv::Mat_<double>& v, int y, double* o) const;
     // The same from the rows above (nullptr on the first row), at and below (nullptr on the last).
     void inflow_row(const double* up, const double* r, const double* dn, int y, double* o) const;
+    // Row of r_i + Σ_{j∈N(i)} r_j (the up and down rows nullptr where absent) into o.
+    void neighbour_sum_row(const double* up, const double* r, const double* dn, double* o) const;
+    // Every node bit for bit at VL_a, falling (g·a_i > 0), buffer off.
+    bool grid_at_rail(const LeakagePlanes& P, const LeakageInputs& in, double gain) const;
+    void rail_substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep);
     void uncoupled(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep);
     double g_right(int y, int x) const;  // between (x,y) and (x+1,y)
     double g_down(int y, int x) const;   // between (x,y) and (x,y+1)
@@ -156,8 +165,10 @@ private:
     struct Part {
         double photo = 0, clipped = 0, r_max = 0, local_max = 0;
     };
-    std::vector<Part> part_;    // per row block
-    std::vector<double> halo_;  // per row block: W̄* of the rows above and below it, and a scratch row
+    std::vector<Part> part_;          // per row block
+    std::vector<double> halo_;        // per row block: W̄* of the rows above and below it, and a scratch row
+    std::vector<double> c_row_;       // a row of the uniform C_a (F)
+    std::vector<std::uint8_t> fast_;  // per row block: the corrector's common-case flags of a row
     cv::Mat_<std::uint8_t> ambiguous_;
 };
 

@@ -3,8 +3,12 @@
 
 #include <benchmark/benchmark.h>
 #include <fmt/core.h>
+#include <tbb/global_control.h>
 
+#include <cstdlib>
 #include <map>
+#include <memory>
+#include <string>
 
 namespace sehdr::bench {
 std::vector<RatioSpec>& ratio_specs()
@@ -42,6 +46,21 @@ int main(int argc, char** argv)
 {
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    // SEHDR_BENCH_THREADS=n caps the worker threads of every benchmark in the
+    // run, so that ratios can be compared at equal threading (1 thread, 2...).
+    std::unique_ptr<tbb::global_control> threads;
+    if (const char* t = std::getenv("SEHDR_BENCH_THREADS")) {
+        char* end = nullptr;
+        const long n = std::strtol(t, &end, 10);
+        if (end == t || *end != '\0' || n < 1 || n > 1024) {
+            fmt::print(stderr, "sehdr-bench: SEHDR_BENCH_THREADS must be an integer in [1, 1024], got '{}'\n", t);
+            return 2;
+        }
+        threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(n));
+    }
+    fmt::print("worker threads: {}{}\n",
+               tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism),
+               threads ? " (SEHDR_BENCH_THREADS)" : "");
     CollectingReporter rep;
     benchmark::RunSpecifiedBenchmarks(&rep);
     bool header = false;

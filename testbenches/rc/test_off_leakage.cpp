@@ -9,6 +9,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 using namespace sehdr::rc;
@@ -350,4 +351,77 @@ TEST_CASE("Off-leakage rows run in parallel: bit-identical planes and bounds for
             CHECK(rep.clipped_charge_c == ref_clip);
         }
     }
+}
+
+namespace {
+
+bool same_bits(const cv::Mat& a, const cv::Mat& b)
+{
+    if (a.size() != b.size() || a.type() != b.type()) return false;
+    for (int y = 0; y < a.rows; ++y)
+        if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) return false;
+    return true;
+}
+
+bool bits_equal(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+TEST_CASE("A grid wholly at the rail: the one-pass shortcut gives the general sub-step's planes and report bit for bit")
+{
+    // Bright nodes from a low uniform start with their buffers off: within the
+    // first stretch every node reaches the rail, so the later sub-steps start
+    // with the grid at the rail (the shortcut's condition); thresholds just
+    // above the rail keep the on-time bound's near and ambiguous cases busy.
+    for (const bool mismatched : {false, true})
+        for (const bool forced : {false, true}) {
+            INFO("mismatched: " << mismatched << ", forced on: " << forced);
+            Scene out[2];
+            LeakageReport rep[2][3];
+            for (int k = 0; k < 2; ++k) {
+                Scene& s = out[k];
+                s = make_scene(21, 19, 5);
+                for (auto& a : s.slew) a += 100.0;
+                for (auto& v : s.vth) v = 0.002 + 0.1 * (v - 0.75);
+                s.va.setTo(0.05);
+                s.on.setTo(0);
+                OffLeakageNetwork net{21, 19, 1e12, kC, {}, {}};
+                if (mismatched) {
+                    net.c_a_plane.create(19, 21);
+                    for (int y = 0; y < 19; ++y)
+                        for (int x = 0; x < 21; ++x)
+                            net.c_a_plane(y, x) = kC * (1.0 + 0.1 * std::sin(0.9 * x + 0.4 * y));
+                }
+                OffLeakageOptions opt;
+                opt.rail_shortcut = k == 0;
+                OffLeakageSolver sol(net, opt);
+                const LeakageInputs in{&s.slew, &s.vth, 0.002, 0.001, 0.0, forced};
+                for (int call = 0; call < 3; ++call) {
+                    rep[k][call] = sol.advance(planes_of(s), in, kStretches);
+                    if (call == 0 && k == 0) {
+                        // The shortcut's condition holds from here on.
+                        CHECK(cv::countNonZero(s.va) == 0);
+                        CHECK(cv::countNonZero(s.on) == 0);
+                    }
+                }
+            }
+            CHECK(same_bits(out[0].va, out[1].va));
+            CHECK(same_bits(out[0].on, out[1].on));
+            CHECK(same_bits(out[0].q, out[1].q));
+            CHECK(same_bits(out[0].tint, out[1].tint));
+            CHECK(same_bits(out[0].qerr, out[1].qerr));
+            for (int call = 0; call < 3; ++call) {
+                CHECK(rep[0][call].substeps == rep[1][call].substeps);
+                CHECK(bits_equal(rep[0][call].va_bound_v, rep[1][call].va_bound_v));
+                CHECK(bits_equal(rep[0][call].max_q_error_s, rep[1][call].max_q_error_s));
+                CHECK(bits_equal(rep[0][call].clipped_charge_c, rep[1][call].clipped_charge_c));
+                CHECK(bits_equal(rep[0][call].photo_charge_c, rep[1][call].photo_charge_c));
+            }
+            // Not a trivial comparison: charge is lost at the rail, the bound of the
+            // first sub-steps carries over and the on-time bound (or, forced on,
+            // the integration time) accumulates.
+            CHECK(rep[0][2].clipped_charge_c > 0);
+            CHECK(rep[0][2].va_bound_v > 0);
+            CHECK(cv::norm(forced ? out[0].tint : out[0].qerr, cv::NORM_INF) > 0);
+        }
 }
