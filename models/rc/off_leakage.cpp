@@ -214,6 +214,7 @@ LeakageReport OffLeakageSolver::advance(const LeakagePlanes& P, const LeakageInp
         (P.q_error_s && !fits(*P.q_error_s)) || (in.vth_v && !fits(*in.vth_v)))
         throw std::invalid_argument("OffLeakageSolver::advance: plane size differs from the grid");
     LeakageReport rep;
+    for (auto& w : watched_steps_) w.clear();
     for (const LeakageStretch& st : stretches) {
         if (!(st.duration_s >= 0.0) || !std::isfinite(st.duration_s))
             throw std::invalid_argument("OffLeakageSolver::advance: stretch duration must be finite and >= 0");
@@ -223,7 +224,7 @@ LeakageReport OffLeakageSolver::advance(const LeakagePlanes& P, const LeakageInp
         for (int k = 0; k < n; ++k) {
             // On-time counts inside [0, window_s) of the stretch.
             const double off = (k == n - 1) ? st.duration_s - h : k * h;
-            const Sub s{h, st.gain, std::clamp(st.window_s - off, 0.0, h)};
+            const Sub s{h, st.gain, std::clamp(st.window_s - off, 0.0, h), int(&st - stretches.data()), off};
             if (coupled() && opt_.rail_shortcut && grid_at_rail(P, in, s.gain))
                 rail_substep(P, in, s, rep);
             else if (coupled())
@@ -246,6 +247,11 @@ void OffLeakageSolver::uncoupled(const LeakagePlanes& P, const LeakageInputs& in
 {
     const int W = net_.width, H = net_.height;
     const kernels::Thresholds th_u = kernels::make_thresholds(in.vth_uniform_v, in.hysteresis_v);
+    for (std::size_t k = 0; k < watched_.size(); ++k) {
+        const cv::Point n = watched_[k];
+        watched_steps_[k].push_back(
+            {s.stretch, s.t, s.h, s.gain, s.win, (*P.va_v)(n.y, n.x), s.gain * (*in.slew_v_per_s)(n.y, n.x)});
+    }
     for (int y = 0; y < H; ++y) {
         double* vp = (*P.va_v)[y];
         std::uint8_t* onp = (*P.on)[y];
@@ -268,6 +274,13 @@ void OffLeakageSolver::uncoupled(const LeakagePlanes& P, const LeakageInputs& in
             onp[x] = r.on_after ? 1 : 0;
             vp[x] = r.v_after;
         }
+    }
+    for (std::size_t k = 0; k < watched_.size(); ++k) {
+        const cv::Point n = watched_[k];
+        WatchedStep& w = watched_steps_[k].back();
+        w.v1_v = (*P.va_v)(n.y, n.x);
+        w.q1_s = (*P.q_s)(n.y, n.x);
+        w.on1 = (*P.on)(n.y, n.x) != 0;
     }
 }
 
@@ -446,6 +459,12 @@ void OffLeakageSolver::rail_substep(const LeakagePlanes& P, const LeakageInputs&
             }
         }
     });
+    // Watched nodes: held at the rail, σ_i = g·a_i (as substep() records them).
+    for (std::size_t k = 0; k < watched_.size(); ++k) {
+        const cv::Point n = watched_[k];
+        watched_steps_[k].push_back({s.stretch, s.t, h, g, s.win, fl, g * (*in.slew_v_per_s)(n.y, n.x),
+                                     (*P.va_v)(n.y, n.x), (*P.q_s)(n.y, n.x), (*P.on)(n.y, n.x) != 0});
+    }
     const double local_max = 0.0;
     for (const Part& pt : part_) {
         rep.photo_charge_c += pt.photo;
@@ -589,6 +608,13 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
     with_flag(in.vth_v != nullptr, [&](auto kv) {
         with_flag(P.tint_s != nullptr, [&](auto kt) { with_flag(in.force_on, [&](auto kf) { correct(kv, kt, kf); }); });
     });
+
+    // Watched nodes: the ramp each one just followed (va still holds the start).
+    for (std::size_t k = 0; k < watched_.size(); ++k) {
+        const cv::Point n = watched_[k];
+        watched_steps_[k].push_back({s.stretch, s.t, h, g, s.win, va(n.y, n.x), sig_(n.y, n.x), v1_(n.y, n.x),
+                                     (*P.q_s)(n.y, n.x), (*P.on)(n.y, n.x) != 0});
+    }
 
     // 3. ∫r_i = h·d_i (signed, closed form); sup R_i = inflow(u)_i + 2κ_i·u_i ≥ |r_i(t)|;
     //    integral Q_i = inflow(U)_i + 2κ_i·U_i ≥ ∫|r_i|.

@@ -104,6 +104,22 @@ struct LeakageReport {
     double photo_charge_c = 0;    // charge removed by the photocurrents (C, ≥ 0)
 };
 
+// One sub-step of a watched node (OffLeakageSolver::set_watched): the clipped
+// ramp the planes followed, Va(t) = max(v0 − σ·t, VL_a) for σ > 0 and
+// v0 − σ·t otherwise, t in [0, h], with the buffer decided on it exactly as
+// the planes' (docs/models/switch_off_leakage.md, section 4).
+struct WatchedStep {
+    int stretch = 0;            // index into advance()'s stretches
+    double t_s = 0;             // start, from the start of that stretch (s)
+    double h_s = 0;             // length (s)
+    double gain = 1;            // illumination gain
+    double window_s = 0;        // on-time counts within [0, window_s) of the sub-step (s)
+    double v0_v = 0;            // Va at the start (V)
+    double sigma_v_per_s = 0;   // slew σ (V/s): g·a − leakage inflow
+    double v1_v = 0, q1_s = 0;  // Va (V) and q (s) at the end
+    bool on1 = true;            // buffer at the end
+};
+
 struct OffLeakageOptions {
     // Largest sub-step as a fraction of 1/κ (κ = max_i Σ_j G_ij/C_i: the
     // fastest node's leakage rate, 4/(R_off·C_a) for a uniform grid).
@@ -123,6 +139,14 @@ public:
     LeakageReport advance(const LeakagePlanes& planes, const LeakageInputs& in,
                           const std::vector<LeakageStretch>& stretches);
     void reset_bound() { e_bound_v_ = 0; }
+    // Watched nodes ((x, y) on the grid, e.g. probes): every advance() records
+    // each one's sub-steps, in order (watched_steps()[k] for nodes[k]).
+    void set_watched(std::vector<cv::Point> nodes)
+    {
+        watched_ = std::move(nodes);
+        watched_steps_.assign(watched_.size(), {});
+    }
+    const std::vector<std::vector<WatchedStep>>& watched_steps() const { return watched_steps_; }
     double va_bound_v() const { return e_bound_v_; }
 
     bool coupled() const { return kappa_ > 0; }
@@ -135,6 +159,8 @@ public:
 private:
     struct Sub {
         double h, gain, win;
+        int stretch;  // index of its stretch
+        double t;     // start, from the stretch start (s)
     };
     void substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep);
     template <class Body>
@@ -170,6 +196,8 @@ private:
     std::vector<double> c_row_;       // a row of the uniform C_a (F)
     std::vector<std::uint8_t> fast_;  // per row block: the corrector's common-case flags of a row
     cv::Mat_<std::uint8_t> ambiguous_;
+    std::vector<cv::Point> watched_;
+    std::vector<std::vector<WatchedStep>> watched_steps_;
 };
 
 }  // namespace sehdr::rc

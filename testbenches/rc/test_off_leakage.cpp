@@ -378,6 +378,7 @@ TEST_CASE("A grid wholly at the rail: the one-pass shortcut gives the general su
             INFO("mismatched: " << mismatched << ", forced on: " << forced);
             Scene out[2];
             LeakageReport rep[2][3];
+            std::vector<std::vector<WatchedStep>> watched[2];
             for (int k = 0; k < 2; ++k) {
                 Scene& s = out[k];
                 s = make_scene(21, 19, 5);
@@ -395,9 +396,11 @@ TEST_CASE("A grid wholly at the rail: the one-pass shortcut gives the general su
                 OffLeakageOptions opt;
                 opt.rail_shortcut = k == 0;
                 OffLeakageSolver sol(net, opt);
+                sol.set_watched({{0, 0}, {7, 5}, {20, 18}});
                 const LeakageInputs in{&s.slew, &s.vth, 0.002, 0.001, 0.0, forced};
                 for (int call = 0; call < 3; ++call) {
                     rep[k][call] = sol.advance(planes_of(s), in, kStretches);
+                    if (call == 2) watched[k] = sol.watched_steps();
                     if (call == 0 && k == 0) {
                         // The shortcut's condition holds from here on.
                         CHECK(cv::countNonZero(s.va) == 0);
@@ -417,6 +420,25 @@ TEST_CASE("A grid wholly at the rail: the one-pass shortcut gives the general su
                 CHECK(bits_equal(rep[0][call].clipped_charge_c, rep[1][call].clipped_charge_c));
                 CHECK(bits_equal(rep[0][call].photo_charge_c, rep[1][call].photo_charge_c));
             }
+            // Watched nodes (probes) record the same ramps.
+            REQUIRE(watched[0].size() == watched[1].size());
+            for (std::size_t n = 0; n < watched[0].size(); ++n) {
+                REQUIRE(watched[0][n].size() == watched[1][n].size());
+                for (std::size_t i = 0; i < watched[0][n].size(); ++i) {
+                    const WatchedStep &a = watched[0][n][i], &b = watched[1][n][i];
+                    CHECK(a.stretch == b.stretch);
+                    CHECK(a.on1 == b.on1);
+                    for (const auto& [u, v] : {std::pair{a.t_s, b.t_s},
+                                               {a.h_s, b.h_s},
+                                               {a.gain, b.gain},
+                                               {a.window_s, b.window_s},
+                                               {a.v0_v, b.v0_v},
+                                               {a.sigma_v_per_s, b.sigma_v_per_s},
+                                               {a.v1_v, b.v1_v},
+                                               {a.q1_s, b.q1_s}})
+                        CHECK(bits_equal(u, v));
+                }
+            }
             // Not a trivial comparison: charge is lost at the rail, the bound of the
             // first sub-steps carries over and the on-time bound (or, forced on,
             // the integration time) accumulates.
@@ -424,4 +446,58 @@ TEST_CASE("A grid wholly at the rail: the one-pass shortcut gives the general su
             CHECK(rep[0][2].va_bound_v > 0);
             CHECK(cv::norm(forced ? out[0].tint : out[0].qerr, cv::NORM_INF) > 0);
         }
+}
+
+TEST_CASE("Watched nodes: each sub-step's ramp as the planes follow it, planes unchanged bit for bit")
+{
+    const int w = 6, h = 5;
+    for (double r_off : {1e12, std::numeric_limits<double>::infinity()}) {
+        CAPTURE(r_off);
+        Scene s = make_scene(w, h, 8), plain = make_scene(w, h, 8);
+        const Scene s0 = make_scene(w, h, 8);
+        OffLeakageSolver sol({w, h, r_off, kC, {}, {}}), ref({w, h, r_off, kC, {}, {}});
+        const std::vector<cv::Point> nodes = {{0, 0}, {3, 2}, {5, 4}, {2, 1}};
+        sol.set_watched(nodes);
+        LeakageInputs in{&s.slew, &s.vth, 0.75, 0.02, 0.0, false};
+        LeakageInputs in_p{&plain.slew, &plain.vth, 0.75, 0.02, 0.0, false};
+        const auto rep = sol.advance(planes_of(s), in, kStretches);
+        ref.advance(planes_of(plain), in_p, kStretches);
+        CHECK(cv::norm(s.va, plain.va, cv::NORM_INF) == 0.0);
+        CHECK(cv::norm(s.q, plain.q, cv::NORM_INF) == 0.0);
+        CHECK(cv::norm(s.on, plain.on, cv::NORM_INF) == 0.0);
+        CHECK(cv::norm(s.qerr, plain.qerr, cv::NORM_INF) == 0.0);
+        REQUIRE(sol.watched_steps().size() == nodes.size());
+        for (std::size_t k = 0; k < nodes.size(); ++k) {
+            const auto& st = sol.watched_steps()[k];
+            const cv::Point n = nodes[k];
+            REQUIRE(st.size() == std::size_t(rep.substeps));
+            double v = s0.va(n.y, n.x), t_end = 0;
+            int stretch = 0;
+            for (const WatchedStep& w1 : st) {
+                if (w1.stretch != stretch) {
+                    CHECK(w1.stretch == stretch + 1);
+                    CHECK(t_end == Approx(kStretches[std::size_t(stretch)].duration_s).epsilon(1e-12));
+                    stretch = w1.stretch;
+                    t_end = 0;
+                }
+                CHECK(w1.t_s == Approx(t_end).margin(1e-15));
+                CHECK(w1.v0_v == v);
+                CHECK(w1.gain == kStretches[std::size_t(w1.stretch)].gain);
+                const double lin = w1.v0_v - w1.sigma_v_per_s * w1.h_s;
+                CHECK(w1.v1_v == Approx(w1.sigma_v_per_s > 0 ? std::max(lin, 0.0) : lin).margin(1e-15));
+                v = w1.v1_v;
+                t_end = w1.t_s + w1.h_s;
+            }
+            CHECK(stretch == int(kStretches.size()) - 1);
+            CHECK(st.back().v1_v == s.va(n.y, n.x));
+            CHECK(st.back().q1_s == s.q(n.y, n.x));
+            CHECK(st.back().on1 == (s.on(n.y, n.x) != 0));
+        }
+        // A second call records only its own sub-steps.
+        const double v_before = s.va(0, 0);
+        const int n2 = sol.advance(planes_of(s), in, {{1e-3, 1.0, 1.0}}).substeps;
+        CHECK(sol.watched_steps()[0].size() == std::size_t(n2));
+        CHECK(sol.watched_steps()[0].front().v0_v == v_before);
+        CHECK(sol.watched_steps()[0].front().t_s == 0.0);
+    }
 }
