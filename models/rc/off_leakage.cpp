@@ -10,6 +10,14 @@
 #include <stdexcept>
 #include <type_traits>
 
+// The row loops that vectorise are also compiled for AVX2 and chosen at run
+// time (same IEEE operations, no contraction: the same values bit for bit).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SEHDR_WIDE __attribute__((target_clones("avx2", "default")))
+#else
+#define SEHDR_WIDE
+#endif
+
 namespace sehdr::rc {
 
 namespace {
@@ -78,8 +86,8 @@ inline kernels::SegmentStep step_ramp(bool on, double v0, double sigma, double h
 
 // The predictor's ramp_avg over a row, branch-free (every case evaluated,
 // then selected: the same arithmetic as ramp_avg) so that it vectorises.
-void predictor_row(int W, const double* __restrict vp, const double* __restrict ap, const double* __restrict d,
-                   double* __restrict ws, double g, double h, double fl)
+SEHDR_WIDE void predictor_row(int W, const double* __restrict vp, const double* __restrict ap,
+                              const double* __restrict d, double* __restrict ws, double g, double h, double fl)
 {
     for (int x = 0; x < W; ++x) {
         const double v0 = vp[x], sigma = g * ap[x] - d[x];
@@ -92,26 +100,38 @@ void predictor_row(int W, const double* __restrict vp, const double* __restrict 
     }
 }
 
-// The corrector's common cases, one row in one branch-free loop that the
-// compiler vectorises: a falling ramp that either stays above the rail with a
-// buffer that does not switch within the sub-step, or sits at the rail with
-// its buffer off; the same arithmetic as step_ramp, ramp_avg and
-// ramp_abs_dev_integral for these cases.  fast[x] says which nodes it took;
-// the others keep q, tint and buffer state here (+0, an unconditional store:
-// x + 0 = x for every q ≥ 0) and are done in full by the caller.  cl[x] is
-// every node's charge lost at the rail (0 if none).
+// |linear − c| integrated from a to b over T (ramp_abs_dev_integral's lin),
+// branch-free: both cases evaluated, then selected.
+inline double lin_abs_sel(double a, double b, double T)
+{
+    const double same_sign = 0.5 * T * std::abs(a + b);
+    const double sign_change = 0.5 * T * (a * a + b * b) / std::abs(a - b);
+    return ((a >= 0) == (b >= 0)) ? same_sign : sign_change;
+}
+
+// The corrector for the falling nodes (σ > 0) whose buffer does not switch,
+// one row in one branch-free loop that the compiler vectorises: every case of
+// a falling clipped ramp (above the rail all along, clipping within the
+// sub-step, at the rail) is evaluated, then selected, with the same
+// arithmetic as step_ramp, ramp_avg and ramp_abs_dev_integral.  fast[x] says
+// which nodes it took; the others (rising or flat ramps, on → off
+// crossings) keep q, tint and buffer state here (q + 0 = q for every q ≥ 0:
+// an unconditional store) and are done in full by the caller.  (With the
+// crossing in this loop too, GCC 12 no longer vectorises it.)  cl[x] is every node's charge lost at the
+// rail (0 if none).
 struct CommonRamp {
     double g, h, floor_v, win, w_on, fall_uniform_v, half_hyst;
 };
 
 template <bool kVth, bool kTint, bool kForced>
-void common_ramp_row(int W, const double* __restrict v0p, const double* __restrict ws, const double* __restrict ap,
-                     const double* __restrict d, const double* __restrict vthp, const double* __restrict cp,
-                     const std::uint8_t* __restrict onp, double* __restrict qp, double* __restrict tp,
-                     double* __restrict vp, double* __restrict sg, double* __restrict wd, double* __restrict up,
-                     double* __restrict iup, double* __restrict cl, std::uint8_t* __restrict fast, const CommonRamp k)
+SEHDR_WIDE void common_ramp_row(int W, const double* __restrict v0p, const double* __restrict ws,
+                                const double* __restrict ap, const double* __restrict d, const double* __restrict vthp,
+                                const double* __restrict cp, const std::uint8_t* __restrict onp, double* __restrict qp,
+                                double* __restrict tp, double* __restrict vp, double* __restrict sg,
+                                double* __restrict wd, double* __restrict up, double* __restrict iup,
+                                double* __restrict cl, std::uint8_t* __restrict fast, const CommonRamp k)
 {
-    const double g = k.g, h = k.h, fl = k.floor_v;
+    const double g = k.g, h = k.h, fl = k.floor_v, w = k.w_on;
     for (int x = 0; x < W; ++x) {
         const double fall = kVth ? vthp[x] - k.half_hyst : k.fall_uniform_v;
         const double v0 = v0p[x], wsx = ws[x];
@@ -119,22 +139,29 @@ void common_ramp_row(int W, const double* __restrict v0p, const double* __restri
         const double lin = v0 - sigma * h;
         const double v1 = std::max(lin, fl);
         const bool on = onp[x] != 0;
-        // Bitwise, not short-circuit: no branch in the loop.
-        const bool above = v0 > fl;
-        const bool ok = (sigma > 0.0) & ((above & (lin >= fl) & (!on | !(lin < fall))) | (!above & !on));
-        const double ton = kForced ? k.win : (on ? k.w_on : 0.0);
-        const double a0 = v0 - wsx, b0 = lin - wsx;
-        const double same_sign = 0.5 * h * std::abs(a0 + b0);
-        const double sign_change = 0.5 * h * (a0 * a0 + b0 * b0) / std::abs(a0 - b0);
-        const double lin_dev = ((a0 >= 0) == (b0 >= 0)) ? same_sign : sign_change;
+        const bool above = v0 > fl, unclipped = lin >= fl;
+        // Bitwise, not short-circuit: no branch in the loop.  A buffer that
+        // switches (on, ending below its fall point) is left to the caller.
+        const bool ok = (sigma > 0.0) & ((above & (!on | !(lin < fall))) | (!above & !on));
+        const double ton_ramp = on ? w : 0.0;
+        const double ton = kForced ? k.win : ton_ramp;
+        // ramp_avg and ramp_abs_dev_integral: at the rail, above it all along, clipping.
+        const double t_hit = (v0 - fl) / sigma;
+        const double avg_clip = (0.5 * (v0 + fl) * t_hit + fl * (h - t_hit)) / h;
+        const double avg = !above ? fl : unclipped ? v0 - 0.5 * sigma * h : avg_clip;
+        const double t_c = std::min(t_hit, h);
+        const double a0 = v0 - wsx;
+        const double dev_rail = h * std::abs(fl - wsx);
+        const double dev_line = lin_abs_sel(a0, lin - wsx, h);
+        const double dev_clip = lin_abs_sel(a0, v0 - sigma * t_c - wsx, t_c) + (h - t_c) * std::abs(fl - wsx);
+        const double dev = !above ? dev_rail : unclipped ? dev_line : dev_clip;
         qp[x] += ok ? g * ton : 0.0;
         if constexpr (kTint) tp[x] += ok ? ton : 0.0;
         vp[x] = v1;
         sg[x] = sigma;
-        // ramp_avg: v0 − σh/2 above the rail, the rail at it (where v0 − σh/2 < VL_a).
-        wd[x] = std::max(v0 - 0.5 * sigma * h, fl) - wsx;
+        wd[x] = avg - wsx;
         up[x] = std::max(std::abs(a0), std::abs(v1 - wsx));
-        iup[x] = above ? lin_dev : h * std::abs(fl - wsx);
+        iup[x] = dev;
         const double c = cp[x];
         cl[x] = lin < fl ? c * (fl - lin) : 0.0;
         fast[x] = ok ? 1 : 0;
@@ -307,7 +334,8 @@ void OffLeakageSolver::inflow_row(const cv::Mat_<double>& v, int y, double* o) c
     inflow_row(y > 0 ? v[y - 1] : nullptr, v[y], y + 1 < H ? v[y + 1] : nullptr, y, o);
 }
 
-void OffLeakageSolver::inflow_row(const double* up, const double* r, const double* dn, int y, double* o) const
+SEHDR_WIDE void OffLeakageSolver::inflow_row(const double* up, const double* r, const double* dn, int y,
+                                             double* o) const
 {
     // Σ_j G_ij (v_j − v_i) / C_i (V/s), terms in the order left, right, up, down.
     const int W = net_.width;
@@ -355,23 +383,22 @@ void OffLeakageSolver::inflow_row(const double* up, const double* r, const doubl
         row(F{}, F{});
 }
 
-bool OffLeakageSolver::grid_at_rail(const LeakagePlanes& P, const LeakageInputs& in, double gain) const
+bool OffLeakageSolver::grid_at_rail(const LeakagePlanes& P, const LeakageInputs& in, double gain)
 {
+    const int W = net_.width;
     const double fl = in.va_floor_v;
     if (!std::isfinite(fl)) return false;
-    std::uint64_t fl_bits;
-    std::memcpy(&fl_bits, &fl, sizeof fl);
+    if (rail_row_.size() != std::size_t(W) || std::memcmp(rail_row_.data(), &fl, sizeof fl) != 0)
+        rail_row_.assign(std::size_t(W), fl);
+    if (off_row_.size() != std::size_t(W)) off_row_.assign(std::size_t(W), 0);
     for (int y = 0; y < net_.height; ++y) {
-        const double* vp = (*P.va_v)[y];
+        // Va bit for bit VL_a, every buffer off, every node falling.
+        if (std::memcmp((*P.va_v)[y], rail_row_.data(), sizeof(double) * std::size_t(W)) != 0) return false;
+        if (std::memcmp((*P.on)[y], off_row_.data(), std::size_t(W)) != 0) return false;
         const double* ap = (*in.slew_v_per_s)[y];
-        const std::uint8_t* onp = (*P.on)[y];
-        bool all = true;
-        for (int x = 0; x < net_.width; ++x) {
-            std::uint64_t v_bits;
-            std::memcpy(&v_bits, &vp[x], sizeof v_bits);
-            all &= (v_bits == fl_bits) & (gain * ap[x] > 0.0) & (onp[x] == 0);
-        }
-        if (!all) return false;
+        int falling = 0;
+        for (int x = 0; x < W; ++x) falling += gain * ap[x] > 0.0 ? 1 : 0;
+        if (falling != W) return false;
     }
     return true;
 }
@@ -404,7 +431,6 @@ void OffLeakageSolver::rail_substep(const LeakagePlanes& P, const LeakageInputs&
     for_blocks([&](int, int r0, int r1) {
         for (int y = r0; y < r1; ++y) {
             Part& pt = part_[std::size_t(y / kernels::kRowsPerBlock)];
-            double* vp = (*P.va_v)[y];
             double* qp = (*P.q_s)[y];
             double* tp = P.tint_s ? (*P.tint_s)[y] : nullptr;
             const double* ap = (*in.slew_v_per_s)[y];
@@ -412,18 +438,18 @@ void OffLeakageSolver::rail_substep(const LeakagePlanes& P, const LeakageInputs&
             double* qe = qbound ? (*P.q_error_s)[y] : nullptr;
             std::uint8_t* amb = qbound ? ambiguous_[y] : nullptr;
             const double* vthp = in.vth_v ? (*in.vth_v)[y] : nullptr;
-            // Counters and the new Va (one vectorisable loop), then the charge
-            // sums in x order.
+            // Counters (one vectorisable loop), then the charge sums in x order.
+            // The new Va, max(VL_a − σ_i·h, VL_a), is VL_a bit for bit: Va is
+            // left as it is.
             for (int x = 0; x < W; ++x) {
                 qp[x] += g * ton;
                 if (tp) tp[x] += ton;
-                vp[x] = std::max(fl - g * ap[x] * h, fl);  // v0 = VL_a, σ_i = g·a_i
             }
             double photo = pt.photo, clipped = pt.clipped;
             for (int x = 0; x < W; ++x) {
                 const double c = cp[x];
                 photo += c * g * ap[x] * h;
-                const double lin = fl - g * ap[x] * h;
+                const double lin = fl - g * ap[x] * h;  // v0 = VL_a, σ_i = g·a_i
                 if (lin < fl) clipped += c * (fl - lin);
             }
             pt.photo = photo;

@@ -172,7 +172,7 @@ private:
     // Row of r_i + Σ_{j∈N(i)} r_j (the up and down rows nullptr where absent) into o.
     void neighbour_sum_row(const double* up, const double* r, const double* dn, double* o) const;
     // Every node bit for bit at VL_a, falling (g·a_i > 0), buffer off.
-    bool grid_at_rail(const LeakagePlanes& P, const LeakageInputs& in, double gain) const;
+    bool grid_at_rail(const LeakagePlanes& P, const LeakageInputs& in, double gain);
     void rail_substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep);
     void uncoupled(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep);
     double g_right(int y, int x) const;  // between (x,y) and (x+1,y)
@@ -191,10 +191,12 @@ private:
     struct Part {
         double photo = 0, clipped = 0, r_max = 0, local_max = 0;
     };
-    std::vector<Part> part_;          // per row block
-    std::vector<double> halo_;        // per row block: W̄* of the rows above and below it, and a scratch row
-    std::vector<double> c_row_;       // a row of the uniform C_a (F)
-    std::vector<std::uint8_t> fast_;  // per row block: the corrector's common-case flags of a row
+    std::vector<Part> part_;             // per row block
+    std::vector<double> halo_;           // per row block: W̄* of the rows above and below it, and a scratch row
+    std::vector<double> c_row_;          // a row of the uniform C_a (F)
+    std::vector<std::uint8_t> fast_;     // per row block: the corrector's common-case flags of a row
+    std::vector<double> rail_row_;       // a row of VL_a (grid_at_rail)
+    std::vector<std::uint8_t> off_row_;  // a row of buffers off (grid_at_rail)
     cv::Mat_<std::uint8_t> ambiguous_;
     std::vector<cv::Point> watched_;
     std::vector<std::vector<WatchedStep>> watched_steps_;
