@@ -168,6 +168,46 @@ SEHDR_WIDE void common_ramp_row(int W, const double* __restrict v0p, const doubl
     }
 }
 
+// Per-node error contributions of one row (sweep 4), branch-free so that it
+// vectorises: every rail case evaluated, then selected.  Into cb the
+// contribution to e(t1), into dl the on-time bound's δ_i.
+struct BoundTerms {
+    double h, floor_v, e0, e_prov, third;
+};
+
+SEHDR_WIDE void bound_row(int W, const double* __restrict kp, const double* __restrict qns, const double* __restrict qq,
+                          const double* __restrict v0p, const double* __restrict v1p, const double* __restrict sg,
+                          const double* __restrict rs, const double* __restrict d, double* __restrict cb,
+                          double* __restrict dl, const BoundTerms t)
+{
+    const double h = t.h, fl = t.floor_v, e0 = t.e0, e_prov = t.e_prov, third = t.third;
+    for (int x = 0; x < W; ++x) {
+        const double kap = kp[x];
+        const double loc2 = 2.0 * kap * h * qns[x];
+        const double v0 = v0p[x], v1 = v1p[x];
+        // Rail.  A node the model holds at the rail at t1 whose exact fall
+        // rate stays positive (σ_i − R_i − 2κ_i·e_prov > 0) is at the rail at
+        // t1 too once its exact unclipped continuation, within
+        // e0 + Q_i + loc2 + third of the model's lin = v0 − σ_i·h, is below it:
+        // |e_i(t1)| ≤ max(0, lin − VL_a + e0 + Q_i + loc2 + third).  Other
+        // nodes that may touch the rail: the projection is 1-Lipschitz, first
+        // order in ∫|r_i|.  The rest: the signed Duhamel term.
+        const double lin = v0 - sg[x] * h;
+        const bool falls = sg[x] - rs[x] - 2.0 * kap * e_prov > 0.0;
+        const double held = std::max(0.0, qq[x] + loc2 - (fl - lin));
+        const bool near_rail = !(std::min(v0, v1) - (e0 + qq[x] + loc2 + third) > fl);
+        const double duhamel = h * std::abs(d[x]) + loc2;
+        // The model stays above the rail: either the exact node does too
+        // (signed Duhamel term) or it reached the rail and stays there
+        // (|e_i(t1)| = v1 − VL_a).
+        const double may_reach = std::max(duhamel, v1 - fl - e0 - third);
+        const double may_leave = qq[x] + loc2;
+        const bool at_rail = !(v1 > fl) & falls;
+        cb[x] = at_rail ? held : near_rail ? (falls ? may_reach : may_leave) : duhamel;
+        dl[x] = e0 + (qq[x] + loc2) + third;
+    }
+}
+
 // Calls f(std::true_type{}) or f(std::false_type{}): a loop-invariant case
 // compiled as its own loop instead of tested per node.
 template <class F>
@@ -695,41 +735,19 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 double* qe = kQbound ? (*P.q_error_s)[y] : nullptr;
                 std::uint8_t* amb = kQbound ? ambiguous_[y] : nullptr;
                 const double* vthp = kVth ? (*in.vth_v)[y] : nullptr;
+                double* cb = qns + W;
+                double* dl = cb + W;
+                bound_row(W, kp, qns, qq, v0p, v1p, sg, rs, d, cb, dl, BoundTerms{h, fl, e0, e_prov, third});
                 double lm = pt.local_max;
-                for (int x = 0; x < W; ++x) {
-                    const double kap = kp[x];
-                    const double loc2 = 2.0 * kap * h * qns[x];
-                    const double v0 = v0p[x], v1 = v1p[x];
-                    // Rail.  A node the model holds at the rail at t1 whose exact fall
-                    // rate stays positive (σ_i − R_i − 2κ_i·e_prov > 0) is at the rail at
-                    // t1 too once its exact unclipped continuation, within
-                    // e0 + Q_i + loc2 + third of the model's lin = v0 − σ_i·h, is below it:
-                    // |e_i(t1)| ≤ max(0, lin − VL_a + e0 + Q_i + loc2 + third).  Other
-                    // nodes that may touch the rail: the projection is 1-Lipschitz, first
-                    // order in ∫|r_i|.  The rest: the signed Duhamel term.
-                    const double lin = v0 - sg[x] * h;
-                    const bool falls = sg[x] - rs[x] - 2.0 * kap * e_prov > 0.0;
-                    double contrib;
-                    if (!(v1 > fl) && falls)
-                        contrib = std::max(0.0, qq[x] + loc2 - (fl - lin));
-                    else if (!(std::min(v0, v1) - (e0 + qq[x] + loc2 + third) > fl)) {
-                        if (falls)
-                            // The model stays above the rail: either the exact node does
-                            // too (signed Duhamel term) or it reached the rail and stays
-                            // there (|e_i(t1)| = v1 − VL_a).
-                            contrib = std::max(h * std::abs(d[x]) + loc2, v1 - fl - e0 - third);
-                        else
-                            contrib = qq[x] + loc2;
-                    } else {
-                        contrib = h * std::abs(d[x]) + loc2;
-                    }
-                    lm = std::max(lm, contrib);
-                    if constexpr (kQbound) {
+                for (int x = 0; x < W; ++x) lm = std::max(lm, cb[x]);
+                if constexpr (kQbound) {
+                    for (int x = 0; x < W; ++x) {
                         // Buffer on-time: within the sub-step the exact node lies within
                         // delta of the model ramp.
                         kernels::Thresholds th = th_u;
                         if constexpr (kVth) th = kernels::make_thresholds(vthp[x], hyst);
-                        const double delta = e0 + (qq[x] + loc2) + third;
+                        const double v0 = v0p[x], v1 = v1p[x];
+                        const double delta = dl[x];
                         const double lo = std::min(v0, v1) - delta, hi = std::max(v0, v1) + delta;
                         const bool near = (lo <= th.fall_v && th.fall_v <= hi) || (lo <= th.rise_v && th.rise_v <= hi);
                         if (amb[x]) {
