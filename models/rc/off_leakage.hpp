@@ -44,6 +44,10 @@
 //
 // R_off = ∞: no coupling, one sub-step per stretch, every node is the ideal
 // clipped ramp evaluated by step_segment: bit for bit the ideal pass.
+//
+// A sub-step that starts with the whole grid at the rail (every Va bit for bit
+// VL_a, falling, buffer off) carries no current: it takes a one-pass shortcut
+// with the same results bit for bit (OffLeakageOptions::rail_shortcut).
 #pragma once
 
 #include "kernels/pixel_model.hpp"
