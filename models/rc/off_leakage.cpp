@@ -428,7 +428,9 @@ bool OffLeakageSolver::grid_at_rail(const LeakagePlanes& P, const LeakageInputs&
     const int W = net_.width;
     const double fl = in.va_floor_v;
     if (!std::isfinite(fl)) return false;
-    if (rail_row_.size() != std::size_t(W) || std::memcmp(rail_row_.data(), &fl, sizeof fl) != 0)
+    // Bits, not values, on purpose: the shortcut holds for VL_a bit for bit (±0 differ).
+    if (rail_row_.size() != std::size_t(W) ||
+        std::memcmp(rail_row_.data(), &fl, sizeof fl) != 0)  // NOLINT(bugprone-suspicious-memory-comparison)
         rail_row_.assign(std::size_t(W), fl);
     if (off_row_.size() != std::size_t(W)) off_row_.assign(std::size_t(W), 0);
     for (int y = 0; y < net_.height; ++y) {
