@@ -1,6 +1,7 @@
 #include "app/compare_command.hpp"
 #include "pixel/pixel_area.hpp"
 
+#include "app/compare_variants.hpp"
 #include "app/exit_codes.hpp"
 #include "app/full_config.hpp"
 #include "app/output_dir.hpp"
@@ -11,6 +12,7 @@
 #include "stimuli/stimulus.hpp"
 #include "tuner/criterion.hpp"
 #include "tuner/metrics_engine.hpp"
+#include "tuner/policy.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -44,7 +46,7 @@ constexpr int kMaxGrid = 24;
 
 struct Technique {
     std::string name;
-    std::string kind;  // sensor | baseline | reference
+    TechniqueKind kind = TechniqueKind::sensor;
     std::string description;
     cv::Mat img;  // CV_8UC1
     int captures = 0, readouts = 0;
@@ -131,18 +133,17 @@ cv::Mat gray_to_bgr_float(const cv::Mat& lum)
 }
 
 // The display tone maps of OpenCV's photo module, with a display gamma of 2.2.
-cv::Mat tonemap(const std::string& op, const cv::Mat& radiance)
+cv::Mat tonemap(ToneMap op, const cv::Mat& radiance)
 {
     double mx;
     cv::minMaxLoc(radiance, nullptr, &mx);
     const cv::Mat in = gray_to_bgr_float(radiance / (mx > 0 ? mx : 1.0));
     cv::Mat out;
-    if (op == "reinhard")
-        cv::createTonemapReinhard(2.2f, 0.0f, 0.0f, 0.0f)->process(in, out);
-    else if (op == "drago")
-        cv::createTonemapDrago(2.2f, 1.0f, 0.85f)->process(in, out);
-    else
-        cv::createTonemapMantiuk(2.2f, 0.7f, 1.0f)->process(in, out);
+    switch (op) {
+    case ToneMap::reinhard: cv::createTonemapReinhard(2.2f, 0.0f, 0.0f, 0.0f)->process(in, out); break;
+    case ToneMap::drago: cv::createTonemapDrago(2.2f, 1.0f, 0.85f)->process(in, out); break;
+    case ToneMap::mantiuk: cv::createTonemapMantiuk(2.2f, 0.7f, 1.0f)->process(in, out); break;
+    }
     return float_to_gray8(out);
 }
 
@@ -176,7 +177,7 @@ cv::Mat merge_debevec_linear(const std::vector<cv::Mat>& gray8, const std::vecto
     cv::Mat lum;
     cv::cvtColor(hdr, lum, cv::COLOR_BGR2GRAY);
     if (radiance) *radiance = lum;
-    return tonemap("reinhard", lum);
+    return tonemap(ToneMap::reinhard, lum);
 }
 
 // A display encoding of linear codes: code' = 255·(code/255)^(1/γ).
@@ -372,7 +373,7 @@ int run_compare(const CompareArgs& args)
                 const auto c = run_child(fmt::format("fixed_{:02d}", k), 1,
                                          {"tuner.policy=fixed", fmt::format("sequencer.t_adj={}", t)});
                 Technique tq;
-                tq.kind = "sensor";
+                tq.kind = TechniqueKind::sensor;
                 tq.img = shown(c, 0);
                 tq.captures = tq.readouts = 1;
                 tq.energy_j = tq.energy_to_result_j = c.frames.real(0, "energy_j");
@@ -414,14 +415,14 @@ int run_compare(const CompareArgs& args)
             const int ph = c.frames.col("tuner_phase");
             int k = int(c.frames.rows.size()) - 1;
             for (std::size_t i = 0; i < c.frames.rows.size(); ++i)
-                if (c.frames.rows[i][std::size_t(ph)] == "locked") {
+                if (c.frames.rows[i][std::size_t(ph)] == config::name(tuner::Phase::locked)) {
                     k = int(i);
                     break;
                 }
             Technique t;
             t.name = name;
-            t.kind = "sensor";
-            const bool locked = c.frames.rows[std::size_t(k)][std::size_t(ph)] == "locked";
+            t.kind = TechniqueKind::sensor;
+            const bool locked = c.frames.rows[std::size_t(k)][std::size_t(ph)] == config::name(tuner::Phase::locked);
             t.description = fmt::format("tuner.policy = {}: {} frame {} (T_adj {} ms)", p,
                                         locked ? "first locked" : "never locked; last", k,
                                         c.frames.real(std::size_t(k), "t_adj_s") * 1e3);
@@ -514,7 +515,7 @@ int run_compare(const CompareArgs& args)
                     rms(merge_debevec_linear(mv, times, nullptr), merge_debevec_linear(still, times, nullptr));
             }
             Technique m;
-            m.kind = "baseline";
+            m.kind = TechniqueKind::baseline;
             m.captures = m.readouts = int(caps.size());
             m.energy_j = m.energy_to_result_j = e;
             m.latency_s = lat;
@@ -554,11 +555,11 @@ int run_compare(const CompareArgs& args)
                 }
             Technique d;
             d.name = "dual_exposure";
-            d.kind = "baseline";
+            d.kind = TechniqueKind::baseline;
             d.description = fmt::format("split pixel: large and small photodiode (1/{}) read out at {:.4g} ms, "
                                         "combined, Reinhard tone map",
                                         args.dual_ratio, exposure_of(t_dual) * 1e3);
-            d.img = tonemap("reinhard", e);
+            d.img = tonemap(ToneMap::reinhard, e);
             d.captures = 1;
             d.readouts = 2;
             d.energy_j = d.energy_to_result_j = cl.frames.real(0, "energy_j") + cs.frames.real(0, "energy_j");
@@ -570,7 +571,7 @@ int run_compare(const CompareArgs& args)
         if (!stack_imgs.empty() && wanted("multi_exposure_real")) {
             Technique r;
             r.name = "multi_exposure_real";
-            r.kind = "baseline";
+            r.kind = TechniqueKind::baseline;
             r.description = fmt::format("the {} real captures of the stack, Mertens fusion", stack_imgs.size());
             r.img = merge_mertens(stack_imgs);
             r.captures = r.readouts = int(stack_imgs.size());
@@ -582,14 +583,14 @@ int run_compare(const CompareArgs& args)
         }
 
         // ---- references tone-mapped from the true scene
-        for (const char* op : {"reinhard", "drago", "mantiuk"}) {
-            const std::string name = std::string("tonemap_") + op;
+        for (const auto& [op, op_name] : names(ToneMap{})) {
+            const std::string name = "tonemap_" + op_name;
             if (!wanted(name)) continue;
             Technique t;
             t.name = name;
-            t.kind = "reference";
+            t.kind = TechniqueKind::reference;
             t.description =
-                fmt::format("OpenCV {} tone map of the true scene luminance (gamma 2.2): an upper bound", op);
+                fmt::format("OpenCV {} tone map of the true scene luminance (gamma 2.2): an upper bound", op_name);
             t.img = tonemap(op, scene);
             techs.push_back(t);
         }
@@ -619,18 +620,18 @@ int run_compare(const CompareArgs& args)
             if (tmqi_note.empty()) q = quality::tmqi(scene, t.img);
             const auto f = quality::image_figures(t.img, scene);
             const auto m = corr_engine.measure(t.img);
-            csv << t.name << ',' << t.kind << ',' << real_text(q.q) << ',' << real_text(q.s) << ',' << real_text(q.n)
-                << ',' << m.sat_pixels << ',' << f.ceiling_clip << ',' << real_text(m.corr) << ',' << f.codes_used
-                << ',' << real_text(f.entropy_bits) << ',' << real_text(f.dark_rms_contrast) << ','
+            csv << t.name << ',' << config::name(t.kind) << ',' << real_text(q.q) << ',' << real_text(q.s) << ','
+                << real_text(q.n) << ',' << m.sat_pixels << ',' << f.ceiling_clip << ',' << real_text(m.corr) << ','
+                << f.codes_used << ',' << real_text(f.entropy_bits) << ',' << real_text(f.dark_rms_contrast) << ','
                 << real_text(f.mean_code) << ',' << f.clip_code << ',' << t.captures << ',' << t.readouts << ','
                 << real_text(t.energy_j) << ',' << real_text(t.energy_to_result_j) << ',' << real_text(t.latency_s)
                 << ',' << t.frames_to_result << ',' << real_text(t.t_adj_s) << ',' << real_text(t.motion_artefact)
-                << ',' << real_text(t.kind == "sensor" ? ff_sensor : kNaN) << "\n";
+                << ',' << real_text(t.kind == TechniqueKind::sensor ? ff_sensor : kNaN) << "\n";
             cv::Mat hist = cv::Mat::zeros(256, 1, CV_64F);
             for (int i = 0; i < int(t.img.total()); ++i) hist.at<double>(t.img.data[i]) += 1;
             std::vector<double> hv(hist.begin<double>(), hist.end<double>());
             jt.push_back({{"technique", t.name},
-                          {"kind", t.kind},
+                          {"kind", config::name(t.kind)},
                           {"description", t.description},
                           {"image", t.name + ".png"},
                           {"tmqi", real_json(q.q)},
@@ -653,7 +654,7 @@ int run_compare(const CompareArgs& args)
                           {"frames_to_result", t.frames_to_result},
                           {"t_adj_s", real_json(t.t_adj_s)},
                           {"motion_artefact", real_json(t.motion_artefact)},
-                          {"fill_factor", real_json(t.kind == "sensor" ? ff_sensor : kNaN)},
+                          {"fill_factor", real_json(t.kind == TechniqueKind::sensor ? ff_sensor : kNaN)},
                           {"histogram", hv}});
         }
         csv.close();

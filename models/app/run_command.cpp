@@ -158,7 +158,7 @@ int run_simulation(const RunArgs& args)
             if (!args.quiet && (now - last_progress > std::chrono::seconds(2) || done == frames)) {
                 std::cerr << fmt::format("sehdr: frame {}/{}  T_adj {:.4g} ms  sat {}  corr {:.4f}  {}\n", done, frames,
                                          double(t.info.t_adj_ps) / 1e9, t.metrics.sat_pixels, t.metrics.corr,
-                                         tuner::phase_name(t.decision.phase));
+                                         tuner::name(t.decision.phase));
                 last_progress = now;
             }
             if (done >= frames) sc_core::sc_stop();

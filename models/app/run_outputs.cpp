@@ -135,8 +135,8 @@ void RunOutputs::frame(const sc::TunedFrame& t, const cv::Mat& codes)
 {
     const auto& d = t.decision;
     csv_ << t.info.frame << ',' << csv_real(double(t.info.t_adj_ps) / 1e12) << ',' << t.metrics.sat_pixels << ','
-         << csv_real(t.metrics.corr) << ',' << tuner::phase_name(d.phase) << ',' << csv_real(t.mean_code) << ','
-         << d.event << ',' << csv_real(d.next_t_adj_s) << ',' << csv_real(d.t_prev_s) << ',' << d.prev_sat << ','
+         << csv_real(t.metrics.corr) << ',' << tuner::name(d.phase) << ',' << csv_real(t.mean_code) << ',' << d.event
+         << ',' << csv_real(d.next_t_adj_s) << ',' << csv_real(d.t_prev_s) << ',' << d.prev_sat << ','
          << csv_real(d.prev_corr) << ',' << csv_real(t.info.capture_start.to_seconds()) << ','
          << csv_real(t.info.capture_end.to_seconds()) << ',' << csv_real(t.arrived.to_seconds()) << ','
          << csv_real(t.t_adj_written.to_seconds()) << ',';
@@ -223,7 +223,7 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
         const auto& d = last_.decision;
         j["final_tuner_state"] = {
             {"policy", tuner::name(cfg_.tuner.policy)},
-            {"phase", tuner::phase_name(d.phase)},
+            {"phase", tuner::name(d.phase)},
             {"event", d.event},
             {"next_t_adj_s", d.next_t_adj_s},
             {"t_prev_s", d.t_prev_s},

@@ -4,6 +4,7 @@
 #include "app/sweep_gather.hpp"
 #include "app/sweep_point.hpp"
 #include "app/sweep_spec.hpp"
+#include "app/sweep_variants.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -103,7 +104,8 @@ int sweep(const SweepArgs& a)
     if (a.spec_file.empty()) throw ConfigError("sweep: give --spec SPEC.yaml and --out DIR (or --gather DIR)");
     const SweepSpec spec = load_sweep_spec(a.spec_file);
     if (spec.points.empty()) throw ConfigError(fmt::format("{}: the spec has no points", a.spec_file));
-    if (a.engine != "local" && a.engine != "parallel" && a.engine != "slurm")
+    SweepEngine engine{};
+    if (!config::from_name(a.engine, engine))
         throw ConfigError(fmt::format("--engine {}: expected local, parallel or slurm", a.engine));
     if (a.dry_run) {
         std::cout << "point";
@@ -145,15 +147,17 @@ int sweep(const SweepArgs& a)
 
     install_stop_handlers();
     if (!todo.empty()) {
-        if (a.engine == "local")
-            run_local(dir, todo, a.engine_opts);
-        else if (a.engine == "parallel")
-            run_parallel(dir, todo, a.engine_opts);
-        else if (!run_slurm(dir, todo, a.engine_opts)) {
-            if (stop_requested().load()) return 130;
-            std::cerr << fmt::format("sehdr sweep: submitted; when the job has finished: sehdr sweep --gather {}\n",
-                                     dir.string());
-            return 0;
+        switch (engine) {
+        case SweepEngine::local: run_local(dir, todo, a.engine_opts); break;
+        case SweepEngine::parallel: run_parallel(dir, todo, a.engine_opts); break;
+        case SweepEngine::slurm:
+            if (!run_slurm(dir, todo, a.engine_opts)) {
+                if (stop_requested().load()) return 130;
+                std::cerr << fmt::format("sehdr sweep: submitted; when the job has finished: sehdr sweep --gather {}\n",
+                                         dir.string());
+                return 0;
+            }
+            break;
         }
     }
     if (stop_requested().load()) {

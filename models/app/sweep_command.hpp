@@ -14,7 +14,7 @@ namespace sehdr::app {
 struct SweepArgs {
     std::string spec_file;
     std::string out_dir;
-    std::string engine = "local";
+    std::string engine = "local";  // --engine as given: a name of SweepEngine (app/sweep_variants.hpp)
     std::string gather_dir;
     std::string run_point_dir;
     int threads = 0;  // --run-point: run.threads of the point

@@ -2,6 +2,7 @@
 
 #include "app/subprocess.hpp"
 #include "app/sweep_point.hpp"
+#include "tuner/policy.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -114,7 +115,8 @@ MetricRow point_metrics(const fs::path& run_out)
     while (std::getline(in, line)) {
         if (line.empty()) continue;
         last = split_csv_line(line);
-        if (frames_to_lock < 0 && std::size_t(phase_col) < last.size() && last[phase_col] == "locked")
+        if (frames_to_lock < 0 && std::size_t(phase_col) < last.size() &&
+            last[phase_col] == config::name(tuner::Phase::locked))
             frames_to_lock = std::size_t(frame_col) < last.size() ? std::atoi(last[frame_col].c_str()) : 0;
     }
     if (last.empty()) throw std::runtime_error("frames.csv has no frame");

@@ -1,6 +1,7 @@
 #include "app/sweep_spec.hpp"
 
 #include "app/full_config.hpp"
+#include "app/sweep_variants.hpp"
 #include "config/param_registry.hpp"
 
 #include <fmt/format.h>
@@ -436,8 +437,8 @@ SweepSpec parse_sweep_spec(const std::string& text, const fs::path& spec_file)
             if (t.empty() || t[0] == '-' || end != t.c_str() + t.size())
                 c.fail("random.seed", "expected a non-negative integer");
         }
-        const std::string method = r["method"] ? c.scalar(r["method"], "random.method") : "uniform";
-        if (method != "uniform" && method != "lhs")
+        RandomMethod method = RandomMethod::uniform;
+        if (r["method"] && !config::from_name(c.scalar(r["method"], "random.method"), method))
             c.fail("random.method", "expected uniform or lhs (Latin hypercube)");
         if (!r["keys"].IsMap()) c.fail("random.keys", "expected a map KEY: {from, to[, log]}");
         std::vector<RandomKey> rk;
@@ -467,7 +468,7 @@ SweepSpec parse_sweep_spec(const std::string& text, const fs::path& spec_file)
         const std::size_t N = std::size_t(n);
         std::vector<std::vector<double>> u(rk.size(), std::vector<double>(N));
         for (std::size_t j = 0; j < rk.size(); ++j) {
-            if (method == "lhs") {
+            if (method == RandomMethod::lhs) {
                 // One sample per stratum of width 1/N, strata shuffled per key.
                 std::vector<std::size_t> perm(N);
                 for (std::size_t i = 0; i < N; ++i) perm[i] = i;
@@ -485,7 +486,7 @@ SweepSpec parse_sweep_spec(const std::string& text, const fs::path& spec_file)
                 if (x.p->kind() == Param::Kind::integer) v = std::round(v);
                 d.rows[i].push_back(show_number(v, *x.p));
             }
-        echo["random"] = {{"n", N}, {"seed", seed}, {"method", method}};
+        echo["random"] = {{"n", N}, {"seed", seed}, {"method", config::name(method)}};
         for (const auto& x : rk) echo["random"]["keys"][x.p->key()] = {{"from", x.from}, {"to", x.to}, {"log", x.log}};
         if (!d.keys.empty()) dims.push_back(std::move(d));
     }

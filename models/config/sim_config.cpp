@@ -142,7 +142,7 @@ void register_core_params(Registry& r, CoreConfig& c)
         .range(-1, 5)
         .describe("Vpx mapped to the top code (top code = saturated)");
 
-    r.add_enum("switches.model", &c.switches.model, switches::Kind::ideal, switches::kind_names())
+    r.add_enum("switches.model", &c.switches.model, switches::Kind::ideal, switches::names(switches::Kind{}))
         .describe("Va interconnect: ideal (instant weighted mean) or rc (finite R_on, exact DCT)");
     r.add_real("switches.pulse_width", &c.switches.pulse_width_s, 1e-6)
         .unit("s")

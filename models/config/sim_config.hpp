@@ -44,7 +44,7 @@ struct AdcConfig {
 };
 
 struct SwitchConfig {
-    switches::Kind model;  // ideal | rc (switches::kind_names)
+    switches::Kind model;  // ideal | rc (switches::names)
     double pulse_width_s;
 };
 

@@ -44,7 +44,7 @@ const std::vector<std::pair<int, std::string>>& tuner_phase_codes()
 {
     static const std::vector<std::pair<int, std::string>> t = [] {
         std::vector<std::pair<int, std::string>> v;
-        for (const auto& [p, n] : tuner::phase_names()) v.emplace_back(int(p), n);
+        for (const auto& [p, n] : tuner::names(tuner::Phase{})) v.emplace_back(int(p), n);
         return v;
     }();
     return t;

@@ -1,11 +1,11 @@
-// The switch-model variants and their one name table, shared by the
-// parameter registry (switches.model) and the factory (make_switch_model).
+// The switch-model variants and their one name table (config/name_table.hpp),
+// shared by the parameter registry (switches.model) and the factory
+// (make_switch_model).
 #pragma once
 
+#include "config/name_table.hpp"
+
 #include <cstdint>
-#include <string>
-#include <utility>
-#include <vector>
 
 namespace sehdr::switches {
 
@@ -14,17 +14,13 @@ enum class Kind : std::uint8_t {
     rc,     // finite R_on: exact RC diffusion on the node grid (DCT; CG under mismatch)
 };
 
-inline const std::vector<std::pair<Kind, std::string>>& kind_names()
+inline const config::NameTable<Kind>& names(Kind /*tag*/)
 {
-    static const std::vector<std::pair<Kind, std::string>> t{{Kind::ideal, "ideal"}, {Kind::rc, "rc"}};
+    static const config::NameTable<Kind> t{{Kind::ideal, "ideal"}, {Kind::rc, "rc"}};
     return t;
 }
 
-inline std::string name(Kind k)
-{
-    for (const auto& [e, n] : kind_names())
-        if (e == k) return n;
-    return "?";
-}
+using config::from_name;
+using config::name;
 
 }  // namespace sehdr::switches

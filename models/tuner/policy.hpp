@@ -6,6 +6,7 @@
 // two frames captured with one T_adj).  Policies reason with that value.
 #pragma once
 
+#include "config/name_table.hpp"
 #include "tuner/tuner_config.hpp"
 
 #include <cstdint>
@@ -27,20 +28,13 @@ struct Observation {
 enum class Phase : int { fixed = 0, tuning = 1, locked = 2 };
 
 // The one name table of the phases (frames.csv, summary.json, the VCD's code table).
-inline const std::vector<std::pair<Phase, std::string>>& phase_names()
+inline const config::NameTable<Phase>& names(Phase /*tag*/)
 {
-    static const std::vector<std::pair<Phase, std::string>> t{
+    static const config::NameTable<Phase> t{
         {Phase::fixed, "fixed"}, {Phase::tuning, "tuning"}, {Phase::locked, "locked"}};
     return t;
 }
-
-inline const std::string& phase_name(Phase p)
-{
-    for (const auto& [e, n] : phase_names())
-        if (e == p) return n;
-    static const std::string unknown = "?";
-    return unknown;
-}
+using config::name;
 
 struct Decision {
     double next_t_adj_s = 0.0;   // [s] value to write to the FPGA now (write it every frame)

@@ -22,7 +22,7 @@ void check_replay(const std::string& policy)
     for (std::size_t i = 0; i < rows.size(); ++i) {
         INFO("frame " << i);
         CHECK(rows[i].at("tuner_event") == dec[i].event);
-        CHECK(rows[i].at("tuner_phase") == sehdr::tuner::phase_name(dec[i].phase));
+        CHECK(rows[i].at("tuner_phase") == sehdr::tuner::name(dec[i].phase));
         CHECK(num(rows[i], "next_t_adj_s") == Approx(dec[i].next_t_adj_s).margin(1e-9));
         // No write delay by default: frame i+1 is captured with frame i's decision
         // (register resolution 1 ns).
