@@ -3,17 +3,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "config/param_registry.hpp"
 #include "stimuli/noise.hpp"
+#include "stimuli/scene_variants.hpp"
 
 namespace sehdr::stimuli {
 
 const std::vector<std::string>& builtin_names()
 {
-    static const std::vector<std::string> names{"room", "step_wedge", "lognormal", "bimodal", "gradient"};
+    static const std::vector<std::string> names = config::name_list<BuiltinScene>();
     return names;
 }
 
@@ -102,26 +104,28 @@ cv::Mat_<double> make_builtin(const std::string& name, int width, int height, st
     if (width < 1 || height < 1)
         throw config::ConfigError(
             fmt::format("scene.file = builtin:{}: array size {}x{} is empty", name, width, height));
+    BuiltinScene scene{};
+    if (!from_name(name, scene))
+        throw config::ConfigError(fmt::format("scene.file = builtin:{}: unknown builtin scene (known: {})", name,
+                                              name_list_text<BuiltinScene>()));
     const auto finite_pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-    if (name == "room") return room_scene(width, height, seed);
-    if (name == "step_wedge") {
+    switch (scene) {
+    case BuiltinScene::room: return room_scene(width, height, seed);
+    case BuiltinScene::step_wedge:
         if (p.steps < 2 || p.steps > width)
             bad("scene.builtin.steps", std::to_string(p.steps),
                 fmt::format("step_wedge needs 2 to array.width ({}) patches", width));
         if (!finite_pos(p.span_db)) bad("scene.builtin.span_db", fmt::format("{}", p.span_db), "must be > 0");
         return step_wedge_scene(width, height, p.steps, p.span_db);
-    }
-    if (name == "gradient") {
+    case BuiltinScene::gradient:
         if (!finite_pos(p.span_db)) bad("scene.builtin.span_db", fmt::format("{}", p.span_db), "must be > 0");
         return gradient_scene(width, height, p.span_db);
-    }
-    if (name == "lognormal") {
+    case BuiltinScene::lognormal:
         if (!finite_pos(p.log_sigma)) bad("scene.builtin.log_sigma", fmt::format("{}", p.log_sigma), "must be > 0");
         if (!(p.correlation_px >= 0.0))
             bad("scene.builtin.correlation", fmt::format("{}", p.correlation_px), "must be >= 0");
         return lognormal_scene(width, height, seed, p.log_sigma, p.correlation_px);
-    }
-    if (name == "bimodal") {
+    case BuiltinScene::bimodal:
         if (!finite_pos(p.span_db)) bad("scene.builtin.span_db", fmt::format("{}", p.span_db), "must be > 0");
         if (!(p.bright_fraction > 0.0 && p.bright_fraction < 1.0))
             bad("scene.builtin.bright_fraction", fmt::format("{}", p.bright_fraction), "must be in (0, 1)");
@@ -130,9 +134,7 @@ cv::Mat_<double> make_builtin(const std::string& name, int width, int height, st
             bad("scene.builtin.correlation", fmt::format("{}", p.correlation_px), "must be >= 0");
         return bimodal_scene(width, height, seed, p.span_db, p.bright_fraction, p.texture_sigma, p.correlation_px);
     }
-    std::string list;
-    for (const auto& n : builtin_names()) list += (list.empty() ? "" : ", ") + n;
-    throw config::ConfigError(fmt::format("scene.file = builtin:{}: unknown builtin scene (known: {})", name, list));
+    throw std::logic_error("make_builtin: a BuiltinScene without a generator");
 }
 
 namespace {

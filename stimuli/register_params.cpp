@@ -10,11 +10,10 @@ namespace sehdr::stimuli {
 void register_scene_params(config::Registry& reg, SceneConfig& c)
 {
     const SceneConfig d;  // defaults live in one place: the struct initialisers
-    std::string names;
-    for (const auto& n : builtin_names()) names += (names.empty() ? "" : ", ") + n;
+    const std::string builtins = name_list_text<BuiltinScene>();
 
     reg.add_text("scene.file", &c.file, d.file)
-        .describe("Scene: a file (.hdr, .exr, 16-bit linear PNG/TIFF, float TIFF) or builtin:NAME (" + names + ")");
+        .describe("Scene: a file (.hdr, .exr, 16-bit linear PNG/TIFF, float TIFF) or builtin:NAME (" + builtins + ")");
     reg.add_enum("scene.units", &c.units, d.units, stimuli::names(SceneUnits{}))
         .describe("Meaning of the scene values: photocurrent (A per pixel, large photodiode), relative (scaled so "
                   "frame 0's mean is scene.mean_photocurrent), illuminance (lx at the sensor), luminance (cd/m² "

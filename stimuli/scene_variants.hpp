@@ -1,5 +1,5 @@
 // The stimulus variants (scene.units, scene.fit, sequence.after_end,
-// sequence.illumination.interpolation) as enums with one name table each,
+// sequence.illumination.interpolation, the builtin:NAME scenes) as enums with one name table each,
 // read by the parameter registry, validation and the code that acts on them
 // (config/name_table.hpp).
 #pragma once
@@ -20,6 +20,8 @@ enum class SceneUnits : std::uint8_t { photocurrent, relative, illuminance, lumi
 enum class SceneFit : std::uint8_t { exact, resize, crop, contain, cover };
 enum class AfterEnd : std::uint8_t { loop, hold };
 enum class Interpolation : std::uint8_t { linear, log, step };
+// scene.file = builtin:NAME (stimuli/builtin_scenes.hpp)
+enum class BuiltinScene : std::uint8_t { room, step_wedge, lognormal, bimodal, gradient };
 
 inline const NameTable<SceneUnits>& names(SceneUnits /*tag*/)
 {
@@ -47,6 +49,15 @@ inline const NameTable<Interpolation>& names(Interpolation /*tag*/)
 {
     static const NameTable<Interpolation> t{
         {Interpolation::linear, "linear"}, {Interpolation::log, "log"}, {Interpolation::step, "step"}};
+    return t;
+}
+inline const NameTable<BuiltinScene>& names(BuiltinScene /*tag*/)
+{
+    static const NameTable<BuiltinScene> t{{BuiltinScene::room, "room"},
+                                           {BuiltinScene::step_wedge, "step_wedge"},
+                                           {BuiltinScene::lognormal, "lognormal"},
+                                           {BuiltinScene::bimodal, "bimodal"},
+                                           {BuiltinScene::gradient, "gradient"}};
     return t;
 }
 
