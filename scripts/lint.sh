@@ -12,6 +12,10 @@
 #   options: -B DIR (build directory holding compile_commands.json, default build),
 #            -j N (clang-tidy jobs, default 2), then optional files (default: every tracked
 #            .cpp/.hpp for the format check, every project source in the database for tidy).
+#   tidy keeps one log per translation unit in DIR/tidy-logs (--log-dir D to choose), models/
+#   and stimuli/ first, so a long run's partial results survive an interruption;
+#   --resume skips the units that already have a finished log there (an interrupted
+#   whole-tree run continues where it stopped). The findings are read from the logs.
 #
 # Exit status: 0 clean, 1 findings, 2 bad usage or a missing tool. Configure with
 # -DCMAKE_EXPORT_COMPILE_COMMANDS=ON (the default in this project) for the tidy part.
@@ -23,6 +27,8 @@ build=build
 jobs=2
 files=()
 changed=""
+logdir=""
+resume=0
 while [[ $# -gt 0 ]]; do
     case "$1" in
     --format) mode=format ;;
@@ -30,10 +36,12 @@ while [[ $# -gt 0 ]]; do
     --fix-format) mode=fix ;;
     -B) build=$2; shift ;;
     -j) jobs=$2; shift ;;
+    --log-dir) logdir=$2; shift ;;
+    --resume) resume=1 ;;
     --changed)
         changed=main
         if [[ $# -gt 1 && $2 != -* ]]; then changed=$2; shift; fi ;;
-    -h | --help) sed -n '2,18p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    -h | --help) sed -n '2,22p' "${BASH_SOURCE[0]}"; exit 0 ;;
     -*) echo "lint.sh: unknown option $1" >&2; exit 2 ;;
     *) files+=("$1") ;;
     esac
@@ -128,28 +136,59 @@ PY
             exit $status
         fi
     else
-        # Project translation units only (not generated sources in the build tree).
+        # Project translation units only (not generated sources in the build tree): the
+        # models and stimuli first, then the testbenches.
         mapfile -t srcs < <(/usr/bin/python3 - "$db" "$root" <<'PY'
 import json, os, sys
 db, root = sys.argv[1], sys.argv[2]
 seen = set()
 for e in json.load(open(db)):
     f = os.path.normpath(os.path.join(e["directory"], e["file"]))
-    if f.startswith(root + "/") and "/build" not in f[len(root):] and f not in seen:
+    if f.startswith(root + "/") and "/build" not in f[len(root):]:
         seen.add(f)
-        print(f)
+order = {"models": 0, "stimuli": 1, "testbenches": 2}
+for f in sorted(seen, key=lambda f: (order.get(f[len(root) + 1:].split("/")[0], 3), f)):
+    print(f)
 PY
 )
     fi
-    log=$(mktemp)
-    trap 'rm -f "$log"' EXIT
-    printf '%s\n' "${srcs[@]}" | xargs -P "$jobs" -n 1 "$tidy" -p "$build" --quiet >"$log" 2>/dev/null || true
+    [[ -n $logdir ]] || logdir="$build/tidy-logs"
+    mkdir -p "$logdir"
+    # One log per unit, named after its path; a unit's log is renamed to .log only when its
+    # clang-tidy has finished, so --resume never trusts a half-written one.
+    logs=()
+    todo=()
+    for f in "${srcs[@]}"; do
+        rel=${f#"$root"/}
+        l="$logdir/${rel//\//__}.log"
+        logs+=("$l")
+        if [[ $resume -eq 1 && -f $l ]]; then continue; fi
+        rm -f "$l"
+        todo+=("$f")
+    done
+    t0=$(date +%s)
+    if [[ ${#todo[@]} -gt 0 ]]; then
+        printf '%s\n' "${todo[@]}" | ROOT="$root" LOGDIR="$logdir" TIDY="$tidy" BUILD="$build" \
+            xargs -P "$jobs" -I{} bash -c 'f=$1; rel=${f#"$ROOT"/}; l="$LOGDIR/${rel//\//__}.log"
+                "$TIDY" -p "$BUILD" --quiet "$f" >"$l.part" 2>&1 || echo "tidy: clang-tidy exit $? on $rel" >>"$l.part"
+                mv "$l.part" "$l"' _ {} || true
+    fi
+    t1=$(date +%s)
     # A header's finding is reported once per translation unit including it: count it once.
-    grep -E '(warning|error): .*\[[a-z-]+.*\]$' "$log" | sort -u >"$log.u" || true
-    cat "$log.u"
-    findings=$(wc -l <"$log.u")
-    rm -f "$log.u"
-    echo "tidy: ${#srcs[@]} translation units checked, $findings findings"
+    found=$(mktemp)
+    trap 'rm -f "$found"' EXIT
+    missing=0
+    for l in "${logs[@]}"; do [[ -f $l ]] || missing=$((missing + 1)); done
+    for l in "${logs[@]}"; do
+        if [[ -f $l ]]; then grep -E '((warning|error): .*\[[a-z-]+.*\]$)|^tidy: clang-tidy exit' "$l" || true; fi
+    done | sort -u >"$found" || true
+    cat "$found"
+    findings=$(wc -l <"$found")
+    echo "tidy: ${#srcs[@]} translation units (${#todo[@]} run now in $((t1 - t0)) s at -j $jobs), $findings findings; logs in $logdir"
+    if [[ $missing -gt 0 ]]; then
+        echo "tidy: $missing units have no finished log (interrupted): rerun with --resume"
+        status=1
+    fi
     [[ $findings -eq 0 ]] || status=1
 fi
 exit $status
