@@ -121,8 +121,7 @@ CharacterizationPlan plan_characterization(const FullConfig& cfg_in)
 
     // Frame plan: L dark, P pairs from dark to overdrive x saturation, L at 50 %.
     const int L = kc.spatial_frames, P = kc.points;
-    std::vector<double> levels;
-    for (int i = 0; i < L; ++i) levels.push_back(0.0);
+    std::vector<double> levels(std::size_t(std::max(L, 0)), 0.0);
     std::vector<double> point_i;
     for (int k = 1; k <= P; ++k) {
         const double I = i_sat_light * kc.overdrive * double(k) / double(P);
@@ -170,7 +169,8 @@ Characterization analyse_characterization(const CharacterizationPlan& plan, cons
     series.dark = emva::pair_stats(codes[0], codes[1]);
     for (int k = 0; k < P; ++k) {
         series.photons.push_back(point_i[std::size_t(k)] * t_exp / (e * eta_analytic));
-        series.bright.push_back(emva::pair_stats(codes[std::size_t(L + 2 * k)], codes[std::size_t(L + 2 * k + 1)]));
+        series.bright.push_back(emva::pair_stats(codes[std::size_t(L) + 2 * std::size_t(k)],
+                                                 codes[std::size_t(L) + 2 * std::size_t(k) + 1]));
     }
     const std::vector<cv::Mat> dark_series(codes.begin(), codes.begin() + L);
     const std::vector<cv::Mat> s50(codes.end() - L, codes.end());
@@ -406,7 +406,7 @@ Characterization analyse_characterization(const CharacterizationPlan& plan, cons
     return out;
 }
 
-std::string summary_text(const Characterization& c, const fs::path& where)
+std::string summary_text(const Characterization& c, const fs::path& out_dir)
 {
     const json& j = c.json;
     const auto& bs = j["beyond_standard"];
@@ -434,7 +434,7 @@ std::string summary_text(const Characterization& c, const fs::path& where)
         dark, c.saturation_e, c.saturation_analytic_e, j["dynamic_range_db"].get<double>(),
         bs["dynamic_range_quantization_corrected_db"].get<double>(), num("dsnu_e"), num("prnu_percent"),
         j["dr_inter_scene_db"].get<double>(), j["dr_intra_scene_db"].get<double>(),
-        j["dr_non_saturation_db"].get<double>(), where.string());
+        j["dr_non_saturation_db"].get<double>(), out_dir.string());
 }
 
 }  // namespace sehdr::app

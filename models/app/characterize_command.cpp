@@ -120,7 +120,10 @@ void write_emva1288_series(const fs::path& out_dir, const CharacterizationPlan& 
     for (int k = 0; k < P; ++k) {
         d << fmt::format("b {} {:.6f}\n", exp_ns, plan.photons(plan.point_a[std::size_t(k)]));
         for (int f = 0; f < 2; ++f)
-            d << "i " << write(codes[std::size_t(L + 2 * k + f)], fmt::format("bright_{:03d}_{}.png", k, f)) << "\n";
+            d << "i "
+              << write(codes[std::size_t(L) + 2 * std::size_t(k) + std::size_t(f)],
+                       fmt::format("bright_{:03d}_{}.png", k, f))
+              << "\n";
     }
     d << fmt::format("d {}\n", exp_ns);
     for (int i = 0; i < L; ++i)

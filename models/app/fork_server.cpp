@@ -176,6 +176,7 @@ void prepare_children_heap_impl()
     // Only where these allocations really came from the brk heap just extended
     // (not, say, from a sanitizer's allocator elsewhere in the address space).
     if (end > start && end - start <= reserve + 2 * huge)
+        // NOLINTNEXTLINE(performance-no-int-to-ptr): an address range computed from sbrk
         madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
 }
 
@@ -246,6 +247,7 @@ bool ForkLauncher::start()
     const std::string self = std::filesystem::exists("/proc/self/exe") ? "/proc/self/exe" : self_executable().string();
     std::vector<std::string> args_s = {self, kForkServerArg};
     std::vector<char*> args;
+    args.reserve(args_s.size() + 1);
     for (auto& a : args_s) args.push_back(a.data());
     args.push_back(nullptr);
 

@@ -168,7 +168,7 @@ OutputDir::~OutputDir()
 
 fs::path OutputDir::path(const std::string& relative) const
 {
-    const fs::path p = staging_ / relative;
+    fs::path p = staging_ / relative;
     fs::create_directories(p.parent_path());
     return p;
 }
@@ -190,7 +190,7 @@ fs::path OutputDir::stage_file(const fs::path& final_path, const std::string& op
     if (fs::exists(norm, ec) && access(norm.c_str(), W_OK) != 0)
         throw ConfigError(fmt::format("{} {}: exists and is read-only", option, text));
     create_parents(norm.parent_path(), created_parents_, option, text);
-    const fs::path staged = norm.parent_path() / fmt::format(".{}.partial-{}", norm.filename().string(), ::getpid());
+    fs::path staged = norm.parent_path() / fmt::format(".{}.partial-{}", norm.filename().string(), ::getpid());
     const int id = remove_on_interrupt(staged);
     {
         std::ofstream probe(staged, std::ios::binary | std::ios::trunc);

@@ -375,8 +375,8 @@ int run_spice_command(const SpiceArgs& args)
             auto& n = cfg.noise.noise;
             n.photon_shot = n.va_shot = n.reset_ktc = n.pulse_ktc = false;
             n.read_sigma_v = 0;
-            notes.push_back("noise.enabled: temporal noise (photon_shot, va_shot, reset_ktc, pulse_ktc, read_sigma) "
-                            "switched off in both simulations; dark currents kept");
+            notes.emplace_back("noise.enabled: temporal noise (photon_shot, va_shot, reset_ktc, pulse_ktc, read_sigma) "
+                               "switched off in both simulations; dark currents kept");
         }
         if (cfg.scene.sequence.frame_period_s == 0)
             cfg.scene.sequence.frame_period_s = cfg.core.sequencer.frame_period_s;

@@ -31,6 +31,7 @@ std::string program_build_id()
             for (int i = 0; i < info->dlpi_phnum; ++i) {
                 const auto& ph = info->dlpi_phdr[i];
                 if (ph.p_type != PT_NOTE) continue;
+                // NOLINTNEXTLINE(performance-no-int-to-ptr): the loader gives the segment as an address
                 const char* p = reinterpret_cast<const char*>(info->dlpi_addr + ph.p_vaddr);
                 const char* end = p + ph.p_memsz;
                 while (p + sizeof(ElfW(Nhdr)) <= end) {

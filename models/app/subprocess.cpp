@@ -69,6 +69,7 @@ SpawnResult run_process(const std::vector<std::string>& argv, const SpawnOptions
         return r;
     }
     std::vector<char*> args;
+    args.reserve(argv.size() + 1);
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
 
@@ -76,6 +77,7 @@ SpawnResult run_process(const std::vector<std::string>& argv, const SpawnOptions
     for (char** e = environ; *e; ++e) env_store.emplace_back(*e);
     for (const auto& e : opt.extra_env) env_store.push_back(e);
     std::vector<char*> envp;
+    envp.reserve(env_store.size() + 1);
     for (auto& e : env_store) envp.push_back(e.data());
     envp.push_back(nullptr);
 

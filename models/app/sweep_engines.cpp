@@ -98,6 +98,7 @@ void run_local(const fs::path& dir, const std::vector<std::string>& ids, const E
     };
 
     std::vector<std::thread> workers;
+    workers.reserve(std::size_t(jobs));
     for (int w = 0; w < jobs; ++w)
         workers.emplace_back([&] {
             // One fork server per worker: it runs one point at a time (app/fork_server.hpp).
@@ -204,7 +205,7 @@ bool run_slurm(const fs::path& dir, const std::vector<std::string>& ids, const E
         if (!o.account.empty()) argv.insert(argv.end(), {"--account", o.account});
         if (!o.time_limit.empty()) argv.insert(argv.end(), {"--time", o.time_limit});
         for (const auto& a : o.sbatch_args) argv.push_back(a);
-        if (o.wait) argv.push_back("--wait");
+        if (o.wait) argv.emplace_back("--wait");
         argv.push_back(script_file.string());
         argv.push_back(list_rel);
         SpawnOptions opt;

@@ -92,13 +92,13 @@ bool run_point(const fs::path& point_dir_in, const std::atomic<bool>* cancel, in
     const std::string self = fs::exists("/proc/self/exe") ? "/proc/self/exe" : self_executable().string();
     std::vector<std::string> argv = {self, "run"};
     if (!j["base"].is_null()) {
-        argv.push_back("--config");
+        argv.emplace_back("--config");
         argv.push_back((point_dir / j["base"].get<std::string>()).string());
     }
     if (threads > 0) argv.insert(argv.end(), {"--set", fmt::format("run.threads={}", threads)});
     for (const auto& part : {"set", "swept"})
         for (const auto& kv : j[part]) {
-            argv.push_back("--set");
+            argv.emplace_back("--set");
             argv.push_back(kv[0].get<std::string>() + "=" + kv[1].get<std::string>());
         }
     const fs::path out = point_dir / "out";

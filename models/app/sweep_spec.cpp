@@ -115,7 +115,7 @@ struct Ctx {
         return *p;
     }
 
-    void check_value(const Param& p, const std::string& text, const std::string& where)
+    void check_value(const Param& p, const std::string& text, const std::string& where) const
     {
         if (auto e = type_error(p, text)) fail(where, fmt::format("{}: {}, got '{}'", p.key(), *e, text));
     }

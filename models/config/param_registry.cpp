@@ -34,7 +34,7 @@ std::string show_real(double v) { return fmt::format("{}", v); }
 // shorter and the plain text is long (1e12, not 1000000000000).
 std::string show_bound(double v)
 {
-    const std::string plain = show_real(v);
+    std::string plain = show_real(v);
     for (int digits = 0; digits <= 17; ++digits) {
         std::string sci = fmt::format("{:.{}e}", v, digits);
         if (std::strtod(sci.c_str(), nullptr) != v) continue;
@@ -303,7 +303,7 @@ Param& Registry::add_text(const std::string& key, std::string* target, std::stri
 {
     auto p = std::make_unique<Param>(key, Param::Kind::text);
     *target = def;
-    p->default_ = def;
+    p->default_ = std::move(def);
     p->parse_ = [target](const std::string& text, const std::string&) { *target = text; };
     p->show_ = [target] { return *target; };
     return add(std::move(p));
@@ -315,7 +315,7 @@ Param& Registry::add_choice(const std::string& key, std::string* target, std::st
     auto p = std::make_unique<Param>(key, Param::Kind::choice);
     Param* raw = p.get();
     *target = def;
-    p->default_ = def;
+    p->default_ = std::move(def);
     p->choices_ = std::move(choices);
     p->parse_ = [raw, target](const std::string& text, const std::string& origin) {
         const std::string t = trim(text);
@@ -334,9 +334,9 @@ Param& Registry::add_choice_fn(const std::string& key, std::string def, std::vec
 {
     auto p = std::make_unique<Param>(key, Param::Kind::choice);
     Param* raw = p.get();
-    p->default_ = def;
+    p->default_ = std::move(def);
     p->choices_ = std::move(choices);
-    p->parse_ = [raw, store](const std::string& text, const std::string& origin) {
+    p->parse_ = [raw, store = std::move(store)](const std::string& text, const std::string& origin) {
         const std::string t = trim(text);
         const auto& c = raw->choices();
         if (std::find(c.begin(), c.end(), t) == c.end())

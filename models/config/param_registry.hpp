@@ -135,7 +135,7 @@ public:
 
     // `--set KEY=VALUE`.  Unknown keys are refused with the closest known key.
     void set(const std::string& key, const std::string& value, const std::string& origin);
-    void set_assignment(const std::string& key_eq_value);  // "a.b=1"
+    void set_assignment(const std::string& kv);  // "a.b=1"
 
     // YAML: nested maps whose leaves are registered keys.  Unknown or misspelt
     // keys, wrong types and malformed YAML (with line) are ConfigErrors.

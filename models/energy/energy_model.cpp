@@ -35,21 +35,22 @@ double sharing_loss_from_sums_j(double sum_wv2, double sum_wv, double sum_w, dou
     return 0.5 * c_unit_f * std::max(0.0, sum_wv2 - sum_wv * sum_wv / sum_w);
 }
 
-double sharing_loss_j(const cv::Mat_<double>& va, double c_f, const cv::Mat_<double>& cp)
+double sharing_loss_j(const cv::Mat_<double>& va_v, double c_f, const cv::Mat_<double>& c_plane_f)
 {
-    if (!cp.empty() && cp.size() != va.size()) throw std::invalid_argument("sharing_loss_j: plane sizes differ");
+    if (!c_plane_f.empty() && c_plane_f.size() != va_v.size())
+        throw std::invalid_argument("sharing_loss_j: plane sizes differ");
     double sw = 0, swv = 0;
-    for (int y = 0; y < va.rows; ++y)
-        for (int x = 0; x < va.cols; ++x) {
-            const double w = cp.empty() ? c_f : cp(y, x);
+    for (int y = 0; y < va_v.rows; ++y)
+        for (int x = 0; x < va_v.cols; ++x) {
+            const double w = c_plane_f.empty() ? c_f : c_plane_f(y, x);
             sw += w;
-            swv += w * va(y, x);
+            swv += w * va_v(y, x);
         }
     const double mean = swv / sw;
     double e = 0;
-    for (int y = 0; y < va.rows; ++y)
-        for (int x = 0; x < va.cols; ++x) {
-            const double w = cp.empty() ? c_f : cp(y, x), d = va(y, x) - mean;
+    for (int y = 0; y < va_v.rows; ++y)
+        for (int x = 0; x < va_v.cols; ++x) {
+            const double w = c_plane_f.empty() ? c_f : c_plane_f(y, x), d = va_v(y, x) - mean;
             e += 0.5 * w * d * d;
         }
     return e;

@@ -66,7 +66,7 @@ cv::Mat gaussian_1d()
     cv::Mat g(k::window, 1, CV_64F);
     double s = 0;
     for (int i = 0; i < k::window; ++i) {
-        const double x = i - k::window / 2;
+        const double x = i - (k::window - 1) / 2;  // the window centre (odd size)
         g.at<double>(i) = std::exp(-x * x / (2 * k::window_sigma * k::window_sigma));
         s += g.at<double>(i);
     }
@@ -81,13 +81,13 @@ double tmqi_sigma_threshold(double sf)
     return 128.0 / (1.4 * csf);
 }
 
-double tmqi_local_fidelity(const cv::Mat& in1, const cv::Mat& in2, double sf)
+double tmqi_local_fidelity(const cv::Mat& hdr_scaled, const cv::Mat& ldr, double sf)
 {
     static const cv::Mat g1 = gaussian_1d();
     // Local (co)variances do not change when a constant is subtracted; doing
     // so first keeps E[x²] − E[x]² from cancelling catastrophically on the
     // 32-bit-stretched scene (flat regions then give 0, not rounding noise).
-    const cv::Mat img1 = in1 - cv::mean(in1)[0], img2 = in2 - cv::mean(in2)[0];
+    const cv::Mat img1 = hdr_scaled - cv::mean(hdr_scaled)[0], img2 = ldr - cv::mean(ldr)[0];
     const cv::Mat mu1 = filter_valid(img1, g1), mu2 = filter_valid(img2, g1);
     const cv::Mat s11 = filter_valid(img1.mul(img1), g1), s22 = filter_valid(img2.mul(img2), g1);
     const cv::Mat s12 = filter_valid(img1.mul(img2), g1);
@@ -138,10 +138,10 @@ double tmqi_naturalness(const cv::Mat& ldr_in)
     return pb * pc;
 }
 
-TmqiResult tmqi(const cv::Mat& hdr_in, const cv::Mat& ldr_in)
+TmqiResult tmqi(const cv::Mat& hdr_luminance, const cv::Mat& ldr_image)
 {
-    cv::Mat hdr = to_double(hdr_in, "scene luminance");
-    cv::Mat ldr = to_double(ldr_in, "8-bit image");
+    cv::Mat hdr = to_double(hdr_luminance, "scene luminance");
+    cv::Mat ldr = to_double(ldr_image, "8-bit image");
     if (hdr.size() != ldr.size()) throw std::invalid_argument("tmqi: the image and the scene luminance differ in size");
     if (hdr.rows < kTmqiMinSide || hdr.cols < kTmqiMinSide)
         throw std::invalid_argument("tmqi: images must be at least " + std::to_string(kTmqiMinSide) +

@@ -45,9 +45,9 @@ constexpr int block = 11;
 constexpr int kTmqiMinSide = 161;
 
 // hdr_luminance: one channel, any depth, finite and non-negative, not constant;
-// ldr: one channel, 8-bit codes (CV_8U) or values in [0, 255] (CV_64F/CV_32F),
+// ldr_image: one channel, 8-bit codes (CV_8U) or values in [0, 255] (CV_64F/CV_32F),
 // same size.  std::invalid_argument (naming the problem) otherwise.
-TmqiResult tmqi(const cv::Mat& hdr_luminance, const cv::Mat& ldr);
+TmqiResult tmqi(const cv::Mat& hdr_luminance, const cv::Mat& ldr_image);
 
 // The two factors, exposed for tests and for the comparison's columns.
 double tmqi_naturalness(const cv::Mat& ldr);

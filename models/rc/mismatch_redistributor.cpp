@@ -57,8 +57,8 @@ inline const double* flat(const cv::Mat_<double>& m) { return m.ptr<double>(); }
 
 }  // namespace
 
-MismatchedRcRedistributor::MismatchedRcRedistributor(cv::Mat_<double> c, SwitchConductances g, double tolerance_v,
-                                                     int max_iterations)
+MismatchedRcRedistributor::MismatchedRcRedistributor(cv::Mat_<double> c, const SwitchConductances& g,
+                                                     double tolerance_v, int max_iterations)
     : basis_(c.cols, c.rows),
       c_(c.clone()),
       g_{g.right_s.clone(), g.down_s.clone()},
@@ -232,8 +232,8 @@ void MismatchedRcRedistributor::apply_shifted(double t, cplx theta, const CPlane
     }
 }
 
-int MismatchedRcRedistributor::solve_shifted(double t, cplx theta, const cv::Mat_<double>& b_re,
-                                             const cv::Mat_<double>& b_im, double target_v, double& bound_v)
+int MismatchedRcRedistributor::solve_shifted(double t_s, cplx theta, const cv::Mat_<double>& rhs_re,
+                                             const cv::Mat_<double>& rhs_im, double target_v, double& bound_v)
 {
     // Preconditioned COCG (van der Vorst & Melissen 1990) for the complex
     // symmetric system (t·K − θ·C)·x = b; bilinear (unconjugated) products.
@@ -261,18 +261,18 @@ int MismatchedRcRedistributor::solve_shifted(double t, cplx theta, const cv::Mat
     };
     x_.re.setTo(0.0);
     x_.im.setTo(0.0);
-    b_re.copyTo(r_.re);
-    b_im.copyTo(r_.im);
+    rhs_re.copyTo(r_.re);
+    rhs_im.copyTo(r_.im);
     bound_v = bound();
     if (bound_v <= target_v) return 0;
-    precondition_shifted(t, theta, r_, z_);
+    precondition_shifted(t_s, theta, r_, z_);
     z_.re.copyTo(p_.re);
     z_.im.copyTo(p_.im);
     cplx rho = bdot(r_, z_);
     int it = 0;
     while (it < max_iter_) {
         ++it;
-        apply_shifted(t, theta, p_, q_);
+        apply_shifted(t_s, theta, p_, q_);
         const cplx alpha = rho / bdot(p_, q_);
         const double ar = alpha.real(), ai = alpha.imag();
         {
@@ -287,7 +287,7 @@ int MismatchedRcRedistributor::solve_shifted(double t, cplx theta, const cv::Mat
         }
         bound_v = bound();
         if (bound_v <= target_v) break;
-        precondition_shifted(t, theta, r_, z_);
+        precondition_shifted(t_s, theta, r_, z_);
         const cplx rho_new = bdot(r_, z_);
         const cplx beta = rho_new / rho;
         rho = rho_new;
@@ -348,28 +348,29 @@ double MismatchedRcRedistributor::settle_time_s(const cv::Mat_<double>& va, cons
     return (std::log(x / kCheapResidualV) + 1e-6) / rate;
 }
 
-void MismatchedRcRedistributor::apply(cv::Mat_<double>& va, const cv::Mat_<double>& slew, double gain, double t)
+void MismatchedRcRedistributor::apply(cv::Mat_<double>& va_v, const cv::Mat_<double>& slew_v_per_s, double gain,
+                                      double duration_s)
 {
     const int w = basis_.width(), h = basis_.height();
     const int n = w * h;
-    if (va.rows != h || va.cols != w)
-        throw std::invalid_argument("MismatchedRcRedistributor::apply: va plane is " + std::to_string(va.cols) + "x" +
-                                    std::to_string(va.rows) + ", expected " + std::to_string(w) + "x" +
+    if (va_v.rows != h || va_v.cols != w)
+        throw std::invalid_argument("MismatchedRcRedistributor::apply: va plane is " + std::to_string(va_v.cols) + "x" +
+                                    std::to_string(va_v.rows) + ", expected " + std::to_string(w) + "x" +
                                     std::to_string(h));
-    if (!slew.empty() && (slew.rows != h || slew.cols != w))
+    if (!slew_v_per_s.empty() && (slew_v_per_s.rows != h || slew_v_per_s.cols != w))
         throw std::invalid_argument("MismatchedRcRedistributor::apply: slew size differs from va");
-    if (!(t >= 0.0) || !std::isfinite(t) || !std::isfinite(gain))
+    if (!(duration_s >= 0.0) || !std::isfinite(duration_s) || !std::isfinite(gain))
         throw std::invalid_argument("MismatchedRcRedistributor::apply: bad duration or gain");
     report_ = MismatchSolveReport{};
-    if (t == 0.0) return;
+    if (duration_s == 0.0) return;
 
-    const bool have_slew = update_slew(slew, gain);
+    const bool have_slew = update_slew(slew_v_per_s, gain);
 
-    cv::Mat_<double> v = va.isContinuous() ? va : va.clone();
+    cv::Mat_<double> v = va_v.isContinuous() ? va_v : va_v.clone();
     double v0_min = 0.0;
     cv::minMaxLoc(v, &v0_min, nullptr);
     const double m0 = v.dot(c_) / c_sum_;
-    const double m_t = m0 - (have_slew ? gain * slew_cmean_ * t : 0.0);
+    const double m_t = m0 - (have_slew ? gain * slew_cmean_ * duration_s : 0.0);
     // W0 = V0 − m0 − g·U, then ΣC·W0 = 0 exactly (up to rounding).
     double* w0 = flat(w0_);
     const double* vv = flat(v);
@@ -385,7 +386,8 @@ void MismatchedRcRedistributor::apply(cv::Mat_<double>& va, const cv::Mat_<doubl
     const double to_inf = 1.0 / std::sqrt(c_min_);
     if (have_slew) report_.pattern_bound_v = std::abs(gain) * pattern_res_bound_;
 
-    const double decay = basis_.lambda_min() > 0.0 ? std::exp(-t * g_min_ * basis_.lambda_min() / c_max_) : 1.0;
+    const double decay =
+        basis_.lambda_min() > 0.0 ? std::exp(-duration_s * g_min_ * basis_.lambda_min() / c_max_) : 1.0;
     double* out = flat(v);
     if (decay * normc * to_inf < kCheapResidualV) {
         report_.cheap_path = true;
@@ -404,7 +406,7 @@ void MismatchedRcRedistributor::apply(cv::Mat_<double>& va, const cv::Mat_<doubl
             cv::multiply(cw, cv::Scalar(a.real()), b_re);
             cv::multiply(cw, cv::Scalar(a.imag()), b_im);
             double bound_v = 0.0;
-            const int it = solve_shifted(t, cram14::theta()[k], b_re, b_im, per_solve, bound_v);
+            const int it = solve_shifted(duration_s, cram14::theta()[k], b_re, b_im, per_solve, bound_v);
             report_.iterations += it;
             report_.max_solve_iterations = std::max(report_.max_solve_iterations, it);
             if (bound_v > per_solve) report_.converged = false;
@@ -422,13 +424,14 @@ void MismatchedRcRedistributor::apply(cv::Mat_<double>& va, const cv::Mat_<doubl
         double a_max = 0.0;
         if (have_slew) {
             double mn, mx;
-            cv::minMaxLoc(slew, &mn, &mx);
+            cv::minMaxLoc(slew_v_per_s, &mn, &mx);
             a_max = std::max(std::abs(mn), std::abs(mx));
         }
-        if (v0_min - std::abs(gain) * t * a_max <= floor_v_) report_.clip_bound_v = std::abs(gain) * t * a_max;
+        if (v0_min - std::abs(gain) * duration_s * a_max <= floor_v_)
+            report_.clip_bound_v = std::abs(gain) * duration_s * a_max;
         cv::max(v, floor_v_, v);
     }
-    if (v.data != va.data) v.copyTo(va);
+    if (v.data != va_v.data) v.copyTo(va_v);
 }
 
 }  // namespace sehdr::rc

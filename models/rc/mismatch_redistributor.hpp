@@ -74,7 +74,7 @@ public:
 
     // tolerance_v: target for the CG part of the bound (the rational part is
     // fixed by the approximation).  max_iterations per solve.
-    MismatchedRcRedistributor(cv::Mat_<double> c_a_f, SwitchConductances g, double tolerance_v = 1e-9,
+    MismatchedRcRedistributor(cv::Mat_<double> c_a_f, const SwitchConductances& g, double tolerance_v = 1e-9,
                               int max_iterations = 300);
 
     // Same contract as RcRedistributor::apply (slew a_i in V/s, I_i = C_i·a_i).

@@ -16,16 +16,16 @@ const std::vector<std::pair<double, std::string>>& residual_targets()
     return t;
 }
 
-RedistributionResult compute_redistribution(const StepTest& a)
+RedistributionResult compute_redistribution(const StepTest& test)
 {
-    if (a.width < 2 || a.height < 2 || !(a.r_on_ohm > 0.0) || !(a.c_a_f > 0.0) || !std::isfinite(a.r_on_ohm) ||
-        !std::isfinite(a.c_a_f))
+    if (test.width < 2 || test.height < 2 || !(test.r_on_ohm > 0.0) || !(test.c_a_f > 0.0) ||
+        !std::isfinite(test.r_on_ohm) || !std::isfinite(test.c_a_f))
         throw std::invalid_argument(fmt::format("step test {}x{}, r_on {} Ohm, c_a {} F: needs at least 2x2 nodes "
                                                 "and finite positive r_on and c_a",
-                                                a.width, a.height, a.r_on_ohm, a.c_a_f));
+                                                test.width, test.height, test.r_on_ohm, test.c_a_f));
     RedistributionResult res;
-    StepResidual step(a.width, a.height, a.r_on_ohm, a.c_a_f);
-    res.rc_s = a.r_on_ohm * a.c_a_f;
+    StepResidual step(test.width, test.height, test.r_on_ohm, test.c_a_f);
+    res.rc_s = test.r_on_ohm * test.c_a_f;
     res.tau_slow_s = step.tau_slow_s();
 
     // 10 per decade, 1e-6 s .. 1 s inclusive (computed from the integer index

@@ -235,8 +235,10 @@ void fpga_sequencer::regs_b_transport(tlm::tlm_generic_payload& gp, sc_time& del
     publish_registers();
 }
 
+// NOLINTNEXTLINE(readability-make-member-function-const): a socket callback, non-const by its signature
 unsigned fpga_sequencer::regs_dbg(tlm::tlm_generic_payload& gp) { return bank.transport_dbg(gp); }
 
+// NOLINTNEXTLINE(readability-make-member-function-const): a socket callback, non-const by its signature
 bool fpga_sequencer::regs_dmi(tlm::tlm_generic_payload& gp, tlm::tlm_dmi& dmi)
 {
     return bank.get_direct_mem_ptr(gp, dmi);

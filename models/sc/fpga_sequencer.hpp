@@ -41,8 +41,8 @@ public:
     int width, height, bits;
 
     SC_HAS_PROCESS(fpga_sequencer);
-    fpga_sequencer(sc_core::sc_module_name nm, const fpga::FrameSettings& reset_values, int width, int height, int bits,
-                   sc_core::sc_time t_reset, sc_core::sc_time t_row);
+    fpga_sequencer(sc_core::sc_module_name nm, const fpga::FrameSettings& reset_values, int w, int h, int b,
+                   sc_core::sc_time t_rst, sc_core::sc_time t_row);
 
     void trace(sc_core::sc_trace_file* tf) const override;
     std::int64_t frames_sent() const { return frames_sent_; }

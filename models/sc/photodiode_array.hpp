@@ -53,7 +53,7 @@ public:
     // RST falling edge: loads the frame's photocurrent and resets every node.
     // `window_end_s` = T_max - buffer delay (on-time counts before it).
     void begin_frame(const stimuli::FrameStimulus& stim, double window_end_s, bool keep_va_plane,
-                     const kernels::FrameEffects& effects = {});
+                     const kernels::FrameEffects& fx = {});
     // Times below are seconds from the start of integration.
     // Illumination breakpoint: closes the open segment at t and reopens it
     // with the new gain (sensor_chip calls it at every gain segment start).
