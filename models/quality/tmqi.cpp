@@ -65,8 +65,9 @@ cv::Mat gaussian_1d()
     // 1-D kernel with itself (its normalisation factorises).
     cv::Mat g(k::window, 1, CV_64F);
     double s = 0;
+    const int centre = k::window / 2;  // odd window: the middle tap
     for (int i = 0; i < k::window; ++i) {
-        const double x = i - (k::window - 1) / 2;  // the window centre (odd size)
+        const double x = i - centre;
         g.at<double>(i) = std::exp(-x * x / (2 * k::window_sigma * k::window_sigma));
         s += g.at<double>(i);
     }

@@ -24,7 +24,7 @@ namespace {
 fs::path reference_src()
 {
 #ifdef SEHDR_SHARED_DIR
-    const fs::path p = fs::path(SEHDR_SHARED_DIR) / "tools" / "emva1288" / "src";
+    fs::path p = fs::path(SEHDR_SHARED_DIR) / "tools" / "emva1288" / "src";
     if (fs::is_directory(p / "emva1288") && fs::exists("/usr/bin/python3")) return p;
 #endif
     return {};

@@ -38,6 +38,7 @@ pid_t start_sehdr(const std::vector<std::string>& args, const fs::path& log)
     std::vector<std::string> store{SEHDR_BINARY};
     store.insert(store.end(), args.begin(), args.end());
     std::vector<char*> argv;
+    argv.reserve(store.size() + 1);
     for (auto& s : store) argv.push_back(s.data());
     argv.push_back(nullptr);
     posix_spawn_file_actions_t fa;
@@ -61,7 +62,7 @@ int wait_sehdr(pid_t pid)
 
 fs::path fresh_dir(const std::string& name)
 {
-    const fs::path p = fs::temp_directory_path() / ("sehdr-rel-" + name + "-" + std::to_string(getpid()));
+    fs::path p = fs::temp_directory_path() / ("sehdr-rel-" + name + "-" + std::to_string(getpid()));
     fs::remove_all(p);
     fs::create_directories(p);
     return p;

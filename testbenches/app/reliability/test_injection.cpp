@@ -14,7 +14,7 @@ TEST_CASE("paths holding quotes and $(...) run no shell command and plots still 
     const fs::path out =
         dir / ("q'$(touch " + pwned.string() + ")'\"`touch " + pwned.string() + "`\"; touch " + pwned.string() + " #");
     auto args = small_run(dir, out / "o", true);
-    args.push_back("--vcd");
+    args.emplace_back("--vcd");
     args.push_back("v'$(touch " + pwned.string() + ")'.vcd");
     const auto r = run_sehdr(args);
     INFO(r.output);

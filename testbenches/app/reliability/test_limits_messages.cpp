@@ -44,13 +44,13 @@ TEST_CASE("VCD display samples: the derived per-frame limit is exact and names t
     const std::vector<std::string> base{"output.vcd=v.vcd", "output.vcd_samples_per_frame=1000"};
     REQUIRE(app::max_vcd_samples_per_frame == 100000);
     auto at = base;
-    at.push_back("sequencer.t_max=1.1e-3");
+    at.emplace_back("sequencer.t_max=1.1e-3");
     const auto ok = check_config(dir, yaml, at);
     INFO(ok.output);
     CHECK(ok.exit_code == 0);
 
     auto above = base;
-    above.push_back("sequencer.t_max=1e-3");
+    above.emplace_back("sequencer.t_max=1e-3");
     const auto r = check_config(dir, yaml, above);
     INFO(r.output);
     CHECK(r.exit_code == 2);

@@ -48,6 +48,7 @@ TEST_CASE("closed loop: captured T_adj sequence equals the flowchart replayed on
     const auto rows = run_loop("loop-replay", "");
     REQUIRE(rows.size() == 24);
     std::vector<tuner::Observation> obs;
+    obs.reserve(rows.size());
     for (const auto& r : rows)
         obs.push_back({std::stoll(r.at("frame")), num(r, "t_adj_s"), std::stoll(r.at("sat_pixels")), num(r, "corr")});
     const auto dec = tuner::replay(paper_cfg(), 80 * 60, 0.1, 0.0, obs);

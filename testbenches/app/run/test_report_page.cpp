@@ -76,7 +76,7 @@ TEST_CASE("report page: index.html renders in headless chromium with its header,
     for (int y = 80; y < img.rows; ++y) {
         int row_dark = 0;
         for (int x = 0; x < img.cols; ++x) {
-            const auto p = img.at<cv::Vec3b>(y, x);
+            const auto& p = img.at<cv::Vec3b>(y, x);
             if (p[0] < 235 || p[1] < 235 || p[2] < 235) ++non_white;
             if (p[0] < 40 && p[1] < 40 && p[2] < 40) ++row_dark;
             colours.insert((p[0] >> 3) << 10 | (p[1] >> 3) << 5 | (p[2] >> 3));
