@@ -7,13 +7,18 @@
 #include "noise/emva_analysis.hpp"
 #include "noise/emva_quantization.hpp"
 #include "noise/noise_config.hpp"
+#include "stimuli/scene_config.hpp"
+#include "tuner/tuner_config.hpp"
+#include "tuner/tuner_variants.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace fs = std::filesystem;
 using nlohmann::json;

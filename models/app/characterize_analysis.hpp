@@ -7,6 +7,7 @@
 
 #include "app/full_config.hpp"
 #include "kernels/adc.hpp"
+#include "kernels/adc_params.hpp"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>

@@ -5,16 +5,30 @@
 #include "app/sehdr_system.hpp"
 #include "app/subprocess.hpp"
 #include "config/param_registry.hpp"
+#include "config/sim_config.hpp"
+#include "kernels/adc_params.hpp"
+#include "sc/fpga_register_bank.hpp"
+#include "sc/fpga_register_map.hpp"
+#include "sc/fpga_sequencer.hpp"
+#include "sc/host_tuner.hpp"
+#include "stimuli/stimulus.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <systemc>
 
 #include <chrono>
 #include <cmath>
+#include <cstddef>
+#include <exception>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <stdexcept>
+#include <utility>
 
 namespace fs = std::filesystem;
 

@@ -7,28 +7,47 @@
 #include "app/output_dir.hpp"
 #include "app/run_command.hpp"
 #include "app/subprocess.hpp"
+#include "config/name_table.hpp"
+#include "config/param_registry.hpp"
+#include "config/sim_config.hpp"
 #include "quality/image_metrics.hpp"
 #include "quality/tmqi.hpp"
+#include "stimuli/scene_config.hpp"
+#include "stimuli/sequence_spec.hpp"
 #include "stimuli/stimulus.hpp"
 #include "tuner/criterion.hpp"
 #include "tuner/metrics_engine.hpp"
 #include "tuner/policy.hpp"
+#include "tuner/tuner_config.hpp"
+#include "tuner/tuner_variants.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/photo.hpp>
+#include <systemc>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #ifndef SEHDR_SOURCE_DIR
 #define SEHDR_SOURCE_DIR "."

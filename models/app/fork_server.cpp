@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -14,8 +15,11 @@
 #include <exception>
 #include <fcntl.h>
 #include <filesystem>
+#include <initializer_list>
 #include <iostream>
 #include <malloc.h>
+#include <memory>
+#include <optional>
 #include <poll.h>
 #include <spawn.h>
 #include <sys/mman.h>

@@ -2,8 +2,12 @@
 
 #include "app/sehdr_system.hpp"
 #include "energy/energy_params.hpp"
+#include "sc/fpga_register_bank.hpp"
+#include "stimuli/scene_variants.hpp"
+#include "stimuli/sequence_spec.hpp"
 #include "stimuli/stimulus.hpp"
 #include "switches/switch_kind.hpp"
+#include "tuner/tuner_variants.hpp"
 
 #include <fmt/format.h>
 
@@ -11,6 +15,7 @@
 #include <cmath>
 #include <iostream>
 #include <stdexcept>
+#include <vector>
 
 namespace sehdr::app {
 

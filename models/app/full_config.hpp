@@ -1,6 +1,7 @@
 // Every configuration section of a run, registered in one registry.
 #pragma once
 
+#include "config/param_registry.hpp"
 #include "config/sim_config.hpp"
 #include "energy/energy_model.hpp"
 #include "noise/noise_config.hpp"
@@ -9,6 +10,7 @@
 #include "stimuli/scene_config.hpp"
 #include "tuner/tuner_config.hpp"
 
+#include <cstdint>
 #include <string>
 
 namespace sehdr::app {

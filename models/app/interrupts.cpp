@@ -7,6 +7,7 @@
 #include <system_error>
 #include <thread>
 
+#include <chrono>
 #include <pthread.h>
 #include <unistd.h>
 

@@ -9,12 +9,14 @@
 // executable (so they win over the library's, which --as-needed then drops) and
 // forward to the real functions, loaded with dlopen when first called: the
 // same code writes the same bytes.
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <dlfcn.h>
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #ifndef SEHDR_IMGCODECS_LIB
 #define SEHDR_IMGCODECS_LIB "libopencv_imgcodecs.so"

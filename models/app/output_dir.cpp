@@ -6,12 +6,15 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <chrono>
 #include <climits>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
 #include <fstream>
+#include <initializer_list>
+#include <stdexcept>
 #include <system_error>
 #include <unistd.h>
 

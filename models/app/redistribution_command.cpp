@@ -4,12 +4,19 @@
 #include "config/param_registry.hpp"
 
 #include <fmt/core.h>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace sehdr::app {
 

@@ -6,17 +6,34 @@
 #include "app/run_outputs.hpp"
 #include "app/sehdr_system.hpp"
 #include "app/startup_cache.hpp"
+#include "config/name_table.hpp"
+#include "config/param_registry.hpp"
+#include "config/sim_config.hpp"
+#include "sc/frame_info.hpp"
+#include "sc/host_tuner.hpp"
+#include "sc/sensor_chip.hpp"
 #include "stimuli/builtin_scenes.hpp"
+#include "stimuli/scene_config.hpp"
+#include "stimuli/sequence_spec.hpp"
 #include "stimuli/stimulus.hpp"
+#include "tuner/metrics_engine.hpp"
+#include "tuner/policy.hpp"
 
 #include <fmt/format.h>
+#include <opencv2/core.hpp>
+#include <systemc>
 #include <tbb/global_control.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <exception>
+#include <functional>
 #include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <utility>
 
 namespace sehdr::app {
 

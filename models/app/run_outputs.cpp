@@ -3,15 +3,30 @@
 
 #include "app/sehdr_system.hpp"
 #include "app/subprocess.hpp"
+#include "config/name_table.hpp"
+#include "config/sim_config.hpp"
+#include "kernels/interval_update.hpp"
+#include "noise/noise_config.hpp"
+#include "pixel/pixel_architecture.hpp"
+#include "sc/frame_info.hpp"
+#include "sc/photodiode_array.hpp"
+#include "sc/switch_network.hpp"
 #include "stimuli/stimulus.hpp"
+#include "switches/switch_model.hpp"
+#include "tuner/metrics_engine.hpp"
+#include "tuner/policy.hpp"
+#include "tuner/tuner_config.hpp"
+#include "tuner/tuner_variants.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/version.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <systemc>
 
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 

@@ -2,15 +2,21 @@
 // analog EXR dumps, the VCD, summary.json, and the plots with their index.
 #pragma once
 
+#include <opencv2/core.hpp>
+
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "app/full_config.hpp"
 #include "app/output_dir.hpp"
+#include "config/param_registry.hpp"
+#include "energy/energy_model.hpp"
 #include "sc/host_tuner.hpp"
 #include "sc/sensor_chip.hpp"
+#include "stimuli/stimulus.hpp"
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>

@@ -3,19 +3,41 @@
 #include "app/startup_cache.hpp"
 
 #include "kernels/closed_form.hpp"
+#include "kernels/frame_effects.hpp"
+#include "kernels/pixel_model.hpp"
+#include "noise/noise_config.hpp"
 #include "noise/noise_model.hpp"
+#include "pixel/pixel_architecture.hpp"
 #include "rc/charge_injection.hpp"
 #include "rc/mismatch_redistributor.hpp"
+#include "rc/rc_config.hpp"
+#include "sc/column_adc.hpp"
+#include "sc/fpga_register_bank.hpp"
+#include "sc/photodiode_array.hpp"
+#include "sc/switch_network.hpp"
 #include "switches/switch_factory.hpp"
+#include "tuner/criterion.hpp"
+#include "tuner/metrics_engine.hpp"
+#include "tuner/policy.hpp"
+#include "tuner/tuner_config.hpp"
 
 #include <fmt/format.h>
+#include <opencv2/core.hpp>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <initializer_list>
 #include <limits>
+#include <memory>
 #include <numeric>
+#include <optional>
 #include <sstream>
+#include <string>
 #include <utility>
+#include <vector>
 
 namespace sehdr::app {
 

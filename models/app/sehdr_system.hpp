@@ -3,12 +3,16 @@
 #pragma once
 
 #include "app/full_config.hpp"
+#include "config/sim_config.hpp"
+#include "sc/fpga_register_map.hpp"
 #include "sc/fpga_sequencer.hpp"
 #include "sc/host_tuner.hpp"
 #include "sc/sensor_chip.hpp"
+#include "stimuli/stimulus.hpp"
 
 #include <systemc>
 
+#include <cstdint>
 #include <memory>
 
 namespace sehdr::app {

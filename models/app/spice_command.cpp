@@ -6,11 +6,22 @@
 #include "app/run_command.hpp"
 #include "app/sehdr_system.hpp"
 #include "app/spice_netlist.hpp"
+#include "app/spice_raw.hpp"
 #include "app/spice_runner.hpp"
 #include "app/subprocess.hpp"
+#include "config/name_table.hpp"
+#include "config/param_registry.hpp"
+#include "config/sim_config.hpp"
+#include "kernels/interval_update.hpp"
+#include "noise/noise_config.hpp"
 #include "rc/mismatch_redistributor.hpp"
 #include "rc/rc_config.hpp"
+#include "sc/photodiode_array.hpp"
+#include "sc/sensor_chip.hpp"
+#include "stimuli/scene_config.hpp"
+#include "stimuli/sequence_spec.hpp"
 #include "stimuli/stimulus.hpp"
+#include "switches/switch_kind.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -18,12 +29,24 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <filesystem>
 #include <fstream>
+#include <functional>
+#include <initializer_list>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <utility>
 
+#include <opencv2/core.hpp>
 #include <sys/resource.h>
+#include <systemc>
 
 #ifndef SEHDR_SOURCE_DIR
 #define SEHDR_SOURCE_DIR "."

@@ -1,8 +1,10 @@
 // Reader of ngspice's binary raw file (real transient data).
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 

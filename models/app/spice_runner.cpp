@@ -4,8 +4,12 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
+#include <cstddef>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
+#include <optional>
 #include <regex>
 #include <stdexcept>
 #include <vector>

@@ -13,6 +13,7 @@
 // are atomic (a temporary file and a rename), so concurrent points are safe.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <optional>

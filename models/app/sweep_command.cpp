@@ -5,15 +5,25 @@
 #include "app/sweep_point.hpp"
 #include "app/sweep_spec.hpp"
 #include "app/sweep_variants.hpp"
+#include "config/name_table.hpp"
+#include "config/param_registry.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <systemc>
 
+#include <atomic>
 #include <chrono>
 #include <ctime>
+#include <exception>
+#include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
+#include <optional>
+#include <system_error>
+#include <utility>
+#include <vector>
 
 #ifndef SEHDR_VERSION
 #define SEHDR_VERSION "unknown"

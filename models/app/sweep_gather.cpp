@@ -2,6 +2,7 @@
 
 #include "app/subprocess.hpp"
 #include "app/sweep_point.hpp"
+#include "config/name_table.hpp"
 #include "tuner/policy.hpp"
 
 #include <fmt/format.h>
@@ -9,13 +10,19 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #ifndef SEHDR_SOURCE_DIR
 #define SEHDR_SOURCE_DIR "."

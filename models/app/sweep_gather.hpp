@@ -8,6 +8,7 @@
 // number under "metrics" in its summary.json.  The contract columns come first.
 #pragma once
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <utility>

@@ -6,12 +6,18 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <exception>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
+#include <stdexcept>
+#include <system_error>
 #include <thread>
 #include <unistd.h>
+#include <vector>
 
 namespace fs = std::filesystem;
 

@@ -2,6 +2,7 @@
 
 #include "app/full_config.hpp"
 #include "app/sweep_variants.hpp"
+#include "config/name_table.hpp"
 #include "config/param_registry.hpp"
 
 #include <fmt/format.h>
@@ -9,10 +10,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <new>
 #include <optional>
 #include <random>
 #include <set>

@@ -8,6 +8,7 @@
 // `sehdr run`, which fails that point alone.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <string>

@@ -13,7 +13,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <sstream>
+#include <system_error>
+#include <type_traits>
+#include <utility>
 
 namespace sehdr::config {
 

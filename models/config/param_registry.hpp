@@ -8,8 +8,10 @@
 // from that single table, so they cannot drift apart.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <stdexcept>

@@ -3,7 +3,12 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstddef>
+#include <initializer_list>
+#include <limits>
+#include <utility>
 
 namespace sehdr::config {
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "config/param_registry.hpp"
+#include "kernels/adc_params.hpp"
 #include "kernels/derived_params.hpp"
 #include "kernels/pixel_model.hpp"
 #include "switches/switch_kind.hpp"

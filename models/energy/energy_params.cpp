@@ -1,5 +1,7 @@
 #include "energy/energy_params.hpp"
 
+#include <memory>
+
 namespace sehdr::energy {
 
 void register_energy_params(config::Registry& r, Coefficients& c)

@@ -1,7 +1,9 @@
 #include "kernels/closed_form.hpp"
 
 #include <algorithm>
+#include <cstddef>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 namespace sehdr::kernels {

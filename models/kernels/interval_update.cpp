@@ -5,7 +5,9 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 namespace sehdr::kernels {

@@ -8,6 +8,10 @@
 
 #include "pixel/pixel_architecture.hpp"
 
+#include <opencv2/core.hpp>
+
+#include <string>
+
 namespace sehdr::pixel {
 
 class SharedVaPixel final : public PixelArchitecture {
