@@ -19,7 +19,7 @@ TEST_CASE("core validation: inconsistent values name every key involved", "[conf
     Registry r;
     CoreConfig c;
     register_core_params(r, c);
-    auto expect = [&](auto mutate, std::vector<std::string> words) {
+    auto expect = [&](auto mutate, const std::vector<std::string>& words) {
         CoreConfig k = c;
         mutate(k);
         try {

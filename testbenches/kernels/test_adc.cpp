@@ -46,6 +46,7 @@ TEST_CASE("ADC: the row converter of every instruction set gives the same codes"
         a.v_sat_v = 0.27;
         const double lsb = a.lsb_v();
         std::vector<double> v;
+        v.reserve(4000);
         std::uniform_real_distribution<double> u(a.v_sat_v - 0.2, a.v_dark_v + 0.2);
         for (int i = 0; i < 4000; ++i) v.push_back(u(rng));
         std::uniform_int_distribution<int> code(0, a.top_code());

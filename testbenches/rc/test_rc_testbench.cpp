@@ -10,7 +10,6 @@
 #include <cmath>
 
 using namespace sehdr::rc;
-namespace fs = std::filesystem;
 
 namespace {
 const double kPi = 3.141592653589793238462643;

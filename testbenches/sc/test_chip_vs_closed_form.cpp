@@ -65,7 +65,7 @@ TEST_CASE("T_adj = 0 is global adaptation: every pixel stops at the mean's cross
     cfg.core.sequencer.t_adj_s = 0.0;
     const auto I = random_plane(33, 21, 1e-14, 4.0, 4);
     const auto run = run_system(cfg, I, 1);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE(!run.frames.empty());
     double mean_a = 0;
     for (double i : I) mean_a += i / (cfg.core.pixel.m * cfg.core.pixel.c_a_f);
     mean_a /= double(I.total());
@@ -84,7 +84,7 @@ TEST_CASE("T_adj >= T_max is local adaptation: every pixel crossing within T_max
     cfg.core.sequencer.frame_period_s = 0.11;
     const auto I = random_plane(29, 19, 1e-14, 4.0, 5);
     const auto run = run_system(cfg, I, 1);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE(!run.frames.empty());
     int crossing = 0, dark = 0;
     const double k = 1.0 / (cfg.core.pixel.m * cfg.core.pixel.c_a_f);
     for (int y = 0; y < I.rows; ++y)
@@ -115,7 +115,7 @@ TEST_CASE("chip equals the closed form under 100 Hz flicker: illumination segmen
         gain.push_back({k * 1.25e-3 + 0.37e-3, 0.2 + 1.6 * std::fabs(std::sin(3.14159265358979 * (k % 8 + 0.5) / 8))});
     const auto I = random_plane(27, 19, 1e-14, 4.0, 8);
     const auto run = run_system(cfg, I, 1, "", {}, gain);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE(!run.frames.empty());
     const auto cf = closed_form_for(cfg, I, 1.7e-3, gain);
     CHECK(cv::norm(run.frames[0].vpx_v, cf.vpx_v, cv::NORM_INF) <= 1e-9);
     CHECK(cv::norm(run.frames[0].q_s, cf.q_s, cv::NORM_INF) <= 1e-12);

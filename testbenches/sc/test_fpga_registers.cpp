@@ -200,7 +200,9 @@ struct BankTarget : sc_core::sc_module {
         socket.register_get_direct_mem_ptr(this, &BankTarget::get_direct_mem_ptr);
     }
     void b_transport(tlm::tlm_generic_payload& gp, sc_time& delay) { delay += bank.transport(gp); }
+    // NOLINTNEXTLINE(readability-make-member-function-const): a socket callback, non-const by its signature
     unsigned int transport_dbg(tlm::tlm_generic_payload& gp) { return bank.transport_dbg(gp); }
+    // NOLINTNEXTLINE(readability-make-member-function-const): a socket callback, non-const by its signature
     bool get_direct_mem_ptr(tlm::tlm_generic_payload& gp, tlm::tlm_dmi& dmi)
     {
         return bank.get_direct_mem_ptr(gp, dmi);

@@ -110,7 +110,7 @@ TEST_CASE("RC with a short pulse through the SystemC model: the tone curve is no
     const auto cfg = scene_config(5.6e-3, 1e-6);
     const auto direct = array_frame("direct", cfg, I);  // before elaboration ends
     const auto run = run_system(cfg, I, 1);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE(!run.frames.empty());
     const auto m = rc::testing::tone_curve_nonglobality(run.frames[0].vpx_v, I);
     std::cout << "SystemC, 1 us pulse: rms " << m.rms * 1e3 << " mV (" << m.rms / kLsb << " LSB), max spread "
               << m.max_spread / kLsb << " LSB\n";
@@ -126,7 +126,7 @@ TEST_CASE("RC with a long pulse through the SystemC model equals the ideal model
     const double t_adj = 5.6e-3, pw = 200e-6;
     const auto cfg = scene_config(t_adj, pw);
     const auto run = run_system(cfg, I, 1);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE(!run.frames.empty());
     const auto cf = closed_form_for(cfg, I, t_adj);
     const auto& p = cfg.core.pixel;
     const double P = quasi_static_amplitude(cfg, I);
@@ -162,7 +162,7 @@ TEST_CASE("RC with T_adj = 0 is global adaptation: the ideal result within P/ā,
     const auto I = half_lit_scene();
     const auto cfg = scene_config(0.0, 1e-6);
     const auto run = run_system(cfg, I, 1);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE(!run.frames.empty());
     const auto cf = closed_form_for(cfg, I, 0.0);
     const auto& p = cfg.core.pixel;
     const double k = 1.0 / (p.m * p.c_a_f);

@@ -44,7 +44,7 @@ bool have_ngspice()
 fs::path fresh_dir(const std::string& name)
 {
     // Per process: several checkouts may run these cases on one machine at once.
-    const fs::path d = fs::temp_directory_path() / ("sehdr_spice_" + name + "_" + std::to_string(::getpid()));
+    fs::path d = fs::temp_directory_path() / ("sehdr_spice_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(d);
     return d;
 }
@@ -288,7 +288,7 @@ TEST_CASE("spice: buffer hysteresis with re-arming at the pulses")
     REQUIRE(ipx.size() == 64);
     int rearmed = 0;
     for (const auto& p : read_final(out / "model_final.csv")) {
-        const double slew = ipx[std::size_t(p.y * 8 + p.x)] / 20e-15;
+        const double slew = ipx[std::size_t(p.y) * 8 + std::size_t(p.x)] / 20e-15;
         if (slew > 1e4) rearmed += p.t_int > 0.525 / slew + 10e-6;
     }
     CHECK(rearmed >= 8);

@@ -20,8 +20,7 @@ namespace sehdr::testing {
 
 inline std::filesystem::path scratch(const std::string& name)
 {
-    const auto d =
-        std::filesystem::temp_directory_path() / ("sehdr-sweep-test-" + name + "-" + std::to_string(::getpid()));
+    auto d = std::filesystem::temp_directory_path() / ("sehdr-sweep-test-" + name + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
     return d;

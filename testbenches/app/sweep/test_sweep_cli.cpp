@@ -154,6 +154,7 @@ TEST_CASE("Ctrl-C: SIGINT stops the workers keeps finished points and a rerun re
         SEHDR_BINARY, "sweep", "--spec",    (d / "spec.yaml").string(), "--out", (d / "out").string(),
         "--jobs",     "1",     "--no-plots"};
     std::vector<char*> argv;
+    argv.reserve(args.size() + 1);
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = -1;
@@ -221,6 +222,7 @@ TEST_CASE("crash: a point killed by a signal is a failed row naming the signal -
             "1",          "--no-plots", "--quiet"};
         if (!mode.empty()) args.push_back(mode);
         std::vector<char*> argv;
+        argv.reserve(args.size() + 1);
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);
         // Under AddressSanitizer the point's own SEGV handler would report the signal and exit
@@ -238,6 +240,7 @@ TEST_CASE("crash: a point killed by a signal is a failed row naming the signal -
         }
         if (!asan_set) env_text.emplace_back("ASAN_OPTIONS=handle_segv=0");
         std::vector<char*> envp;
+        envp.reserve(env_text.size() + 1);
         for (auto& v : env_text) envp.push_back(v.data());
         envp.push_back(nullptr);
         pid_t sweep = -1;
