@@ -79,6 +79,7 @@ TEST_CASE("VCD read as GTKWave draws it equals the exact probe waveforms (flat s
     }
     const std::vector<int> picks{i_min, i_max, 17, 50};
     std::vector<std::array<int, 2>> probes;
+    probes.reserve(picks.size());
     for (int i : picks) probes.push_back({i % w, i / w});
     const int frames = 2;
     const auto run = run_system(cfg, I, frames, "sehdr_test_viewer", probes);

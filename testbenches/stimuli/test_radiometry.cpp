@@ -17,12 +17,12 @@ std::string scene_file(const std::string& name, float v)
     const auto dir = sehdr::testing::scratch_dir(name);
     cv::Mat_<float> m(2, 4, v);
     m(0, 0) = 2 * v;
-    const auto p = (dir / "s.exr").string();
+    auto p = (dir / "s.exr").string();
     REQUIRE(cv::imwrite(p, m));
     return p;
 }
 
-cv::Mat_<double> load(SceneConfig cfg) { return make_stimulus(cfg, 4, 2)->frame(0, 0.1).photocurrent_a; }
+cv::Mat_<double> load(const SceneConfig& cfg) { return make_stimulus(cfg, 4, 2)->frame(0, 0.1).photocurrent_a; }
 }  // namespace
 
 TEST_CASE("photon flux per lux at 555 nm is 4.0907e15 /(s m2 lx)", "[stimuli][radiometry]")

@@ -16,7 +16,6 @@
 
 using namespace sehdr::stimuli;
 using Catch::Matchers::Contains;
-using sehdr::config::ConfigError;
 namespace fs = std::filesystem;
 
 namespace {

@@ -27,7 +27,7 @@ std::string fmt_pattern(const fs::path& dir, int n)
 // Files f_0000.exr.. with constant value (k+1), 8x6.
 fs::path write_frames(const std::string& name, int n)
 {
-    const auto dir = sehdr::testing::scratch_dir(name);
+    auto dir = sehdr::testing::scratch_dir(name);
     for (int k = 0; k < n; ++k) {
         char buf[32];
         std::snprintf(buf, sizeof buf, "f_%04d.exr", k);

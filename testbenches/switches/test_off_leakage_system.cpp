@@ -158,7 +158,7 @@ void check_against_kernels(int w, int h, int k, double r_off, const std::string&
     const auto cfg = leak_config(w, h, r_off, k);
     const auto direct = frame_from_kernels(cfg, I, r_off);
     const auto run = run_system(cfg, I, 1, vcd_name, {{2, 2}, {3, 0}, {w - 3, h - 2}});
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE(!run.frames.empty());
     const auto& vpx = run.frames[0].vpx_v;
     const double d = cv::norm(vpx, direct.vpx, cv::NORM_INF);
     std::cout << "k = " << k << ": SystemC vs direct composition: " << d << " V\n";
@@ -221,7 +221,7 @@ TEST_CASE("off-leakage: a very high R_off gives the ideal frame", "[leakage][sys
     const auto I = spot_scene(40, 30);
     const auto cfg = leak_config(40, 30, 1e20);
     const auto run = run_system(cfg, I, 1);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE(!run.frames.empty());
     const auto ideal = closed_form_for(cfg, I, cfg.core.sequencer.t_adj_s).vpx_v;
     CHECK(cv::norm(run.frames[0].vpx_v, ideal, cv::NORM_INF) < 1e-6);
 }

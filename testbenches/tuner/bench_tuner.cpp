@@ -174,17 +174,16 @@ const bool registered = [] {
     // Every policy of the registry's list, at 8 bits and (decision grid) 12 bits.
     for (int bits : {8, 12})
         for (const auto& name : sehdr::tuner::tuner_policy_names()) {
-            const std::string n = name;
-            benchmark::RegisterBenchmark(("BM_tuner_policy/" + n + "_" + std::to_string(bits) + "bit").c_str(),
-                                         [n, bits](benchmark::State& st) { BM_tuner_policy(st, n.c_str(), bits); })
+            benchmark::RegisterBenchmark(
+                ("BM_tuner_policy/" + name + "_" + std::to_string(bits) + "bit").c_str(),
+                [n = name, bits](benchmark::State& st) { BM_tuner_policy(st, n.c_str(), bits); })
                 ->Unit(benchmark::kMicrosecond)
                 ->UseRealTime()
                 ->ComputeStatistics("min", min_of);
         }
     for (const auto& name : sehdr::tuner::tuner_policy_names()) {
-        const std::string n = name;
-        benchmark::RegisterBenchmark(("BM_tuner_policy_step/" + n).c_str(),
-                                     [n](benchmark::State& st) { BM_tuner_policy_step(st, n.c_str()); })
+        benchmark::RegisterBenchmark(("BM_tuner_policy_step/" + name).c_str(),
+                                     [n = name](benchmark::State& st) { BM_tuner_policy_step(st, n.c_str()); })
             ->Unit(benchmark::kNanosecond)
             ->ComputeStatistics("min", min_of);
     }

@@ -29,6 +29,7 @@ inline double num(const CsvRow& r, const char* k) { return std::stod(r.at(k)); }
 inline std::vector<tuner::Observation> observations(const std::vector<CsvRow>& rows)
 {
     std::vector<tuner::Observation> obs;
+    obs.reserve(rows.size());
     for (const auto& r : rows)
         obs.push_back({std::stoll(r.at("frame")), num(r, "t_adj_s"), std::stoll(r.at("sat_pixels")), num(r, "corr")});
     return obs;

@@ -15,6 +15,7 @@ const std::string k_args = "--frames 40";
 std::vector<double> t_adj_sequence(const std::vector<CsvRow>& rows)
 {
     std::vector<double> t;
+    t.reserve(rows.size());
     for (const auto& r : rows) t.push_back(num(r, "t_adj_s"));
     return t;
 }
