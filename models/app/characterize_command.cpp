@@ -5,16 +5,30 @@
 #include "app/sehdr_system.hpp"
 #include "app/subprocess.hpp"
 #include "config/param_registry.hpp"
+#include "config/sim_config.hpp"
+#include "kernels/adc_params.hpp"
+#include "sc/fpga_register_bank.hpp"
+#include "sc/fpga_register_map.hpp"
+#include "sc/fpga_sequencer.hpp"
+#include "sc/host_tuner.hpp"
+#include "stimuli/stimulus.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <systemc>
 
 #include <chrono>
 #include <cmath>
+#include <cstddef>
+#include <exception>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <stdexcept>
+#include <utility>
 
 namespace fs = std::filesystem;
 
@@ -120,7 +134,10 @@ void write_emva1288_series(const fs::path& out_dir, const CharacterizationPlan& 
     for (int k = 0; k < P; ++k) {
         d << fmt::format("b {} {:.6f}\n", exp_ns, plan.photons(plan.point_a[std::size_t(k)]));
         for (int f = 0; f < 2; ++f)
-            d << "i " << write(codes[std::size_t(L + 2 * k + f)], fmt::format("bright_{:03d}_{}.png", k, f)) << "\n";
+            d << "i "
+              << write(codes[std::size_t(L) + 2 * std::size_t(k) + std::size_t(f)],
+                       fmt::format("bright_{:03d}_{}.png", k, f))
+              << "\n";
     }
     d << fmt::format("d {}\n", exp_ns);
     for (int i = 0; i < L; ++i)

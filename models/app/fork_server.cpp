@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -14,8 +15,11 @@
 #include <exception>
 #include <fcntl.h>
 #include <filesystem>
+#include <initializer_list>
 #include <iostream>
 #include <malloc.h>
+#include <memory>
+#include <optional>
 #include <poll.h>
 #include <spawn.h>
 #include <sys/mman.h>
@@ -186,6 +190,7 @@ void prepare_children_heap_impl()
     // Only where these allocations really came from the brk heap just extended
     // (not, say, from a sanitizer's allocator elsewhere in the address space).
     if (end > start && end - start <= reserve + 2 * huge)
+        // NOLINTNEXTLINE(performance-no-int-to-ptr): an address range computed from sbrk
         madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
 }
 
@@ -256,6 +261,7 @@ bool ForkLauncher::start()
     const std::string self = std::filesystem::exists("/proc/self/exe") ? "/proc/self/exe" : self_executable().string();
     std::vector<std::string> args_s = {self, kForkServerArg};
     std::vector<char*> args;
+    args.reserve(args_s.size() + 1);
     for (auto& a : args_s) args.push_back(a.data());
     args.push_back(nullptr);
 

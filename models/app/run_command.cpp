@@ -6,17 +6,34 @@
 #include "app/run_outputs.hpp"
 #include "app/sehdr_system.hpp"
 #include "app/startup_cache.hpp"
+#include "config/name_table.hpp"
+#include "config/param_registry.hpp"
+#include "config/sim_config.hpp"
+#include "sc/frame_info.hpp"
+#include "sc/host_tuner.hpp"
+#include "sc/sensor_chip.hpp"
 #include "stimuli/builtin_scenes.hpp"
+#include "stimuli/scene_config.hpp"
+#include "stimuli/sequence_spec.hpp"
 #include "stimuli/stimulus.hpp"
+#include "tuner/metrics_engine.hpp"
+#include "tuner/policy.hpp"
 
 #include <fmt/format.h>
+#include <opencv2/core.hpp>
+#include <systemc>
 #include <tbb/global_control.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <exception>
+#include <functional>
 #include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <utility>
 
 namespace sehdr::app {
 
@@ -158,7 +175,7 @@ int run_simulation(const RunArgs& args)
             if (!args.quiet && (now - last_progress > std::chrono::seconds(2) || done == frames)) {
                 std::cerr << fmt::format("sehdr: frame {}/{}  T_adj {:.4g} ms  sat {}  corr {:.4f}  {}\n", done, frames,
                                          double(t.info.t_adj_ps) / 1e9, t.metrics.sat_pixels, t.metrics.corr,
-                                         tuner::phase_name(t.decision.phase));
+                                         tuner::name(t.decision.phase));
                 last_progress = now;
             }
             if (done >= frames) sc_core::sc_stop();

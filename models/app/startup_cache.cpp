@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <fcntl.h>
@@ -12,6 +13,7 @@
 #include <link.h>
 #include <memory>
 #include <sys/stat.h>
+#include <system_error>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -31,6 +33,7 @@ std::string program_build_id()
             for (int i = 0; i < info->dlpi_phnum; ++i) {
                 const auto& ph = info->dlpi_phdr[i];
                 if (ph.p_type != PT_NOTE) continue;
+                // NOLINTNEXTLINE(performance-no-int-to-ptr): the loader gives the segment as an address
                 const char* p = reinterpret_cast<const char*>(info->dlpi_addr + ph.p_vaddr);
                 const char* end = p + ph.p_memsz;
                 while (p + sizeof(ElfW(Nhdr)) <= end) {

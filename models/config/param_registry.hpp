@@ -8,8 +8,10 @@
 // from that single table, so they cannot drift apart.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -135,7 +137,7 @@ public:
 
     // `--set KEY=VALUE`.  Unknown keys are refused with the closest known key.
     void set(const std::string& key, const std::string& value, const std::string& origin);
-    void set_assignment(const std::string& key_eq_value);  // "a.b=1"
+    void set_assignment(const std::string& kv);  // "a.b=1"
 
     // YAML: nested maps whose leaves are registered keys.  Unknown or misspelt
     // keys, wrong types and malformed YAML (with line) are ConfigErrors.
