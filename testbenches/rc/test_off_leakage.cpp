@@ -9,6 +9,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <random>
 
@@ -363,7 +364,14 @@ bool same_bits(const cv::Mat& a, const cv::Mat& b)
     return true;
 }
 
-bool bits_equal(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool bits_equal(double a, double b)
+{
+    // Bit patterns, not values: -0.0 and 0.0 differ, NaN equals itself.
+    std::uint64_t ua = 0, ub = 0;
+    std::memcpy(&ua, &a, sizeof a);
+    std::memcpy(&ub, &b, sizeof b);
+    return ua == ub;
+}
 
 }  // namespace
 

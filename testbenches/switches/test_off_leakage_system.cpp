@@ -303,7 +303,7 @@ TEST_CASE("off-leakage probes: buffer edges and Va between pulses on the solver'
     const auto direct = frame_from_kernels(cfg, I, r_off, 0, &direct_tr);
     frame_from_kernels(cfg, I, r_off, 2e-7, &fine_tr);
     const auto run = run_system(cfg, I, 1, "off_leakage_probes", probes);
-    REQUIRE(run.frames.size() >= 1);
+    REQUIRE(!run.frames.empty());
     const auto vcd = read_vcd(run.vcd.string());
     const double t0 = cfg.core.sequencer.t_reset_s, t_max = cfg.core.sequencer.t_max_s;
     const double t_adj = cfg.core.sequencer.t_adj_s;
@@ -319,7 +319,7 @@ TEST_CASE("off-leakage probes: buffer edges and Va between pulses on the solver'
         // that node (gain 1: an on-time bound is a crossing-time bound) plus the fine step.
         std::vector<std::pair<double, bool>> model;
         for (const auto& c : vcd.at(name + ".buf"))
-            if (in_frame(c.t)) model.push_back({c.t * 1e-12 - t0, c.value == "1"});
+            if (in_frame(c.t)) model.emplace_back(c.t * 1e-12 - t0, c.value == "1");
         const auto& ref = fine_tr.events[i];
         REQUIRE(model.size() == ref.size());
         const double tol = direct.qerr_node(y, x) + 4e-7;

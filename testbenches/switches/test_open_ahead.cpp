@@ -92,6 +92,7 @@ TEST_CASE("Open stretch advanced ahead: planes bit for bit the lazy pass's, trac
     };
     auto planes_at_nodes = [&]() {
         std::vector<std::array<double, 3>> v;
+        v.reserve(nodes.size());
         for (const auto& n : nodes)
             v.push_back(
                 {ahead.planes().va_v(n.y, n.x), ahead.planes().q_s(n.y, n.x), double(ahead.planes().on(n.y, n.x))});
