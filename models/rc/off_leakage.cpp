@@ -411,6 +411,8 @@ SEHDR_WIDE void OffLeakageSolver::inflow_row(const double* up, const double* r, 
         for (int x = 1; x + 1 < W; ++x) o[x] = tail(x, (0.0 + (r[x - 1] - r[x])) + (r[x + 1] - r[x]));
         o[W - 1] = tail(W - 1, 0.0 + (r[W - 2] - r[W - 1]));
     };
+    // Written out, not through with_flag: the row loop must be inlined into
+    // this function's AVX2 clone (with_flag's lambdas were not: default ISA).
     using T = std::true_type;
     using F = std::false_type;
     if (up && dn)
@@ -559,6 +561,8 @@ void OffLeakageSolver::neighbour_sum_row(const double* up, const double* r, cons
         for (int x = 1; x + 1 < W; ++x) o[x] = tail(x, (r[x] + r[x - 1]) + r[x + 1]);
         o[W - 1] = tail(W - 1, r[W - 1] + r[W - 2]);
     };
+    // Written out, not through with_flag: the row loop must be inlined into
+    // this function's AVX2 clone (with_flag's lambdas were not: default ISA).
     using T = std::true_type;
     using F = std::false_type;
     if (up && dn)
