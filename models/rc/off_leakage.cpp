@@ -13,7 +13,7 @@
 // The row loops that vectorise are also compiled for AVX2 and chosen at run
 // time (same IEEE operations, no contraction: the same values bit for bit).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define SEHDR_WIDE __attribute__((target_clones("avx2", "default")))
+#define SEHDR_WIDE __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define SEHDR_WIDE
 #endif
@@ -208,6 +208,42 @@ SEHDR_WIDE void bound_row(int W, const double* __restrict kp, const double* __re
     }
 }
 
+// The buffer on-time bound of one row (sweep 4 and the rail pass),
+// branch-free so that it vectorises.  Within the sub-step the exact node lies
+// within δ_i (dl) of the model ramp from v0 to v1 at slew σ_i (sg): its
+// comparator can differ only while the ramp is within δ_i of a switching
+// point, at most min(window, 2δ_i/|σ_i|) (twice that with hysteresis), and
+// the whole window while the state is ambiguous (the node stayed inside the
+// hysteresis band widened by δ_i).  Both cases are evaluated, then selected,
+// with the same arithmetic as the per-node form this replaced.
+struct OnTimeTerms {
+    double g, win, fall_uniform_v, rise_uniform_v, half_hyst;
+};
+
+template <bool kVth>
+SEHDR_WIDE void ontime_bound_row(int W, const double* __restrict vthp, const double* __restrict v0p,
+                                 const double* __restrict v1p, const double* __restrict sg, const double* __restrict dl,
+                                 double* __restrict qe, std::uint8_t* __restrict amb, const OnTimeTerms k)
+{
+    const double g = k.g, win = k.win;
+    for (int x = 0; x < W; ++x) {
+        // make_thresholds: vth ∓ 0.5·hysteresis.
+        const double fall = kVth ? vthp[x] - k.half_hyst : k.fall_uniform_v;
+        const double rise = kVth ? vthp[x] + k.half_hyst : k.rise_uniform_v;
+        const double v0 = v0p[x], v1 = v1p[x];
+        const double delta = dl[x];
+        const double lo = std::min(v0, v1) - delta, hi = std::max(v0, v1) + delta;
+        const bool near = ((lo <= fall) & (fall <= hi)) | ((lo <= rise) & (rise <= hi));
+        const double sgm = std::abs(sg[x]);
+        const double add = g * (sgm > 0 ? std::min(win, 2.0 * delta / sgm * (fall == rise ? 1.0 : 2.0)) : win);
+        const bool a = amb[x] != 0;
+        const double q = qe[x];
+        qe[x] = a ? q + g * win : near ? q + add : q;
+        const bool in_band = (v1 >= fall - delta) & (v1 <= rise + delta);
+        amb[x] = ((a | near) & in_band) ? 1 : 0;
+    }
+}
+
 // Calls f(std::true_type{}) or f(std::false_type{}): a loop-invariant case
 // compiled as its own loop instead of tested per node.
 template <class F>
@@ -288,13 +324,23 @@ LeakageReport OffLeakageSolver::advance(const LeakagePlanes& P, const LeakageInp
         if (st.duration_s == 0.0) continue;
         const int n = coupled() ? std::max(1, int(std::ceil(st.duration_s / h_max_s_))) : 1;
         const double h = st.duration_s / n;
-        for (int k = 0; k < n; ++k) {
-            // On-time counts inside [0, window_s) of the stretch.
+        // On-time counts inside [0, window_s) of the stretch.
+        auto sub_at = [&](int k) {
             const double off = (k == n - 1) ? st.duration_s - h : k * h;
-            const Sub s{h, st.gain, std::clamp(st.window_s - off, 0.0, h), int(&st - stretches.data()), off};
-            if (coupled() && opt_.rail_shortcut && grid_at_rail(P, in, s.gain))
-                rail_substep(P, in, s, rep);
-            else if (coupled())
+            return Sub{h, st.gain, std::clamp(st.window_s - off, 0.0, h), int(&st - stretches.data()), off};
+        };
+        for (int k = 0; k < n; ++k) {
+            if (coupled() && opt_.rail_shortcut && grid_at_rail(P, in, sub_at(k).gain)) {
+                // A rail sub-step leaves Va, the buffers and the slews as they
+                // were: the grid stays at the rail to the end of the stretch.
+                rail_subs_.clear();
+                for (int j = k; j < n; ++j) rail_subs_.push_back(sub_at(j));
+                rail_substeps(P, in, rail_subs_, rep);
+                rep.substeps += n - k;
+                break;
+            }
+            const Sub s = sub_at(k);
+            if (coupled())
                 substep(P, in, s, rep);
             else
                 uncoupled(P, in, s, rep);
@@ -447,32 +493,49 @@ bool OffLeakageSolver::grid_at_rail(const LeakagePlanes& P, const LeakageInputs&
     return true;
 }
 
-void OffLeakageSolver::rail_substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep)
+void OffLeakageSolver::rail_substeps(const LeakagePlanes& P, const LeakageInputs& in, const std::vector<Sub>& subs,
+                                     LeakageReport& rep)
 {
     // The whole grid at the rail (grid_at_rail): the network carries no
     // current, so substep() finds d = 0 and W̄* = VL_a, then σ_i = g·a_i, every
     // node held at the rail with its buffer off, W̄ − W̄* = u = U = 0, ∫r = R =
-    // Q = 0, every error contribution 0 and e(t1) = e(t0) + third.  What is
-    // left is done here in one pass with the same arithmetic (the same values
-    // bit for bit, tested): the on-time counters (forced-on buffers), the
-    // charge sums, the on-time bound and the new Va (VL_a again).
+    // Q = 0, every error contribution 0 and e(t1) = e(t0) + third.  Nothing of
+    // that changes from one sub-step to the next, so the rest of the stretch
+    // (subs: equal h, one gain) is done here in one pass with the same
+    // arithmetic, sub-step by sub-step per node (the same values bit for bit,
+    // tested): the on-time counters (forced-on buffers), the charge sums (the
+    // same every sub-step: summed once, added once per sub-step), the on-time
+    // bound, and Va left at VL_a.
     const int W = net_.width, H = net_.height;
-    const double h = s.h, g = s.gain, fl = in.va_floor_v, win = s.win, hyst = in.hysteresis_v;
-    const double e0 = e_bound_v_;
-    const double ton = in.force_on ? win : 0.0;
-    const double r_max = 0.0;
+    const int ns = int(subs.size());
+    const double h = subs.front().h, g = subs.front().gain, fl = in.va_floor_v, hyst = in.hysteresis_v;
+    const double r_max = 0.0, local_max = 0.0;
     const double kh = 2.0 * kappa_ * h;
     const double third =
         std::max(2.0 * kappa_ * r_max * ((std::expm1(kh) - kh) / (4.0 * kappa_ * kappa_) - 0.5 * h * h), 0.0);
-    const double delta = e0 + (0.0 + 0.0) + third;  // e0 + (Q_i + loc2) + third, Q_i = loc2 = 0
+    rail_steps_.resize(std::size_t(ns));
+    const kernels::Thresholds th_u = kernels::make_thresholds(in.vth_uniform_v, hyst);
+    double e = e_bound_v_;
+    for (int k = 0; k < ns; ++k) {
+        const double delta = e + (0.0 + 0.0) + third;
+        const double win = subs[std::size_t(k)].win;
+        rail_steps_[std::size_t(k)] = RailStep{delta, win, in.force_on ? win : 0.0};
+        e = e + local_max + third;
+    }
+    const auto& steps = rail_steps_;
     const bool qbound = P.q_error_s && !in.force_on;
     if (qbound && (ambiguous_.rows != H || ambiguous_.cols != W))
         ambiguous_ = cv::Mat_<std::uint8_t>(H, W, std::uint8_t(0));
     const int ng = (H + kernels::kRowsPerBlock - 1) / kernels::kRowsPerBlock;
     part_.assign(std::size_t(ng), Part{});
     if (c_row_.size() != std::size_t(W)) c_row_.assign(std::size_t(W), net_.c_a_f);
-    const kernels::Thresholds th_u = kernels::make_thresholds(in.vth_uniform_v, hyst);
-    for_blocks([&](int, int r0, int r1) {
+    const int nb = (H + kBlockRows - 1) / kBlockRows;
+    halo_.resize(std::size_t(nb) * 4 * std::size_t(W));
+    auto scratch = [&](int b) { return &halo_[std::size_t(b) * 4 * std::size_t(W)]; };
+    // Watched nodes: q before the pass, to replay their sub-steps.
+    std::vector<double> q_watched(watched_.size());
+    for (std::size_t k = 0; k < watched_.size(); ++k) q_watched[k] = (*P.q_s)(watched_[k].y, watched_[k].x);
+    for_blocks([&](int b, int r0, int r1) {
         for (int y = r0; y < r1; ++y) {
             Part& pt = part_[std::size_t(y / kernels::kRowsPerBlock)];
             double* qp = (*P.q_s)[y];
@@ -482,13 +545,16 @@ void OffLeakageSolver::rail_substep(const LeakagePlanes& P, const LeakageInputs&
             double* qe = qbound ? (*P.q_error_s)[y] : nullptr;
             std::uint8_t* amb = qbound ? ambiguous_[y] : nullptr;
             const double* vthp = in.vth_v ? (*in.vth_v)[y] : nullptr;
-            // Counters (one vectorisable loop), then the charge sums in x order.
-            // The new Va, max(VL_a − σ_i·h, VL_a), is VL_a bit for bit: Va is
-            // left as it is.
-            for (int x = 0; x < W; ++x) {
-                qp[x] += g * ton;
-                if (tp) tp[x] += ton;
-            }
+            // Counters (vectorisable loops; nothing to add unless the buffers
+            // are forced on: q + 0 = q for q ≥ 0), then the charge sums in x
+            // order.  The new Va, max(VL_a − σ_i·h, VL_a), is VL_a bit for bit:
+            // Va is left as it is.
+            if (in.force_on)
+                for (const RailStep& st : steps) {
+                    for (int x = 0; x < W; ++x) qp[x] += g * st.ton;
+                    if (tp)
+                        for (int x = 0; x < W; ++x) tp[x] += st.ton;
+                }
             double photo = pt.photo, clipped = pt.clipped;
             for (int x = 0; x < W; ++x) {
                 const double c = cp[x];
@@ -499,48 +565,59 @@ void OffLeakageSolver::rail_substep(const LeakagePlanes& P, const LeakageInputs&
             pt.photo = photo;
             pt.clipped = clipped;
             if (!qbound) continue;
-            // On-time bound: v0 = v1 = VL_a for every node, so with a uniform
-            // threshold "near" and "in band" are the same for the whole row.
-            auto node = [&](int x, const kernels::Thresholds& th, bool near, bool in_band) {
-                if (amb[x]) {
-                    qe[x] += g * win;
-                } else if (near) {
-                    const double sgm = std::abs(g * ap[x]);
-                    qe[x] +=
-                        g * (sgm > 0 ? std::min(win, 2.0 * delta / sgm * (th.fall_v == th.rise_v ? 1.0 : 2.0)) : win);
+            // On-time bound: the model ramp is v0 = v1 = VL_a at slew g·a_i.
+            double* sg = scratch(b);
+            double* dl = sg + W;
+            for (int x = 0; x < W; ++x) sg[x] = g * ap[x];
+            // With a uniform threshold a node is "near" a switching point, or
+            // "in band", for every node of the row or none: far from both (the
+            // usual case, VL_a well below the threshold) only the ambiguous
+            // nodes count, once, and none is ambiguous after.
+            bool any_amb = std::memchr(amb, 1, std::size_t(W)) != nullptr;
+            for (const RailStep& st : steps) {
+                const OnTimeTerms k{g, st.win, th_u.fall_v, th_u.rise_v, 0.5 * hyst};
+                if (!vthp) {
+                    const double lo = fl - st.delta, hi = fl + st.delta;
+                    const bool near =
+                        (lo <= th_u.fall_v && th_u.fall_v <= hi) || (lo <= th_u.rise_v && th_u.rise_v <= hi);
+                    const bool in_band = fl >= th_u.fall_v - st.delta && fl <= th_u.rise_v + st.delta;
+                    if (!near && !in_band) {
+                        if (!any_amb) continue;
+                        for (int x = 0; x < W; ++x) {
+                            const double q = qe[x];
+                            qe[x] = amb[x] ? q + g * st.win : q;
+                            amb[x] = 0;
+                        }
+                        any_amb = false;
+                        continue;
+                    }
                 }
-                amb[x] = ((amb[x] || near) && in_band) ? 1 : 0;
-            };
-            auto near_of = [&](const kernels::Thresholds& th) {
-                const double lo = std::min(fl, fl) - delta, hi = std::max(fl, fl) + delta;
-                return (lo <= th.fall_v && th.fall_v <= hi) || (lo <= th.rise_v && th.rise_v <= hi);
-            };
-            auto in_band_of = [&](const kernels::Thresholds& th) {
-                return fl >= th.fall_v - delta && fl <= th.rise_v + delta;
-            };
-            if (vthp) {
-                for (int x = 0; x < W; ++x) {
-                    const kernels::Thresholds th = kernels::make_thresholds(vthp[x], hyst);
-                    node(x, th, near_of(th), in_band_of(th));
-                }
-            } else {
-                const bool near = near_of(th_u), in_band = in_band_of(th_u);
-                for (int x = 0; x < W; ++x) node(x, th_u, near, in_band);
+                std::fill(dl, dl + W, st.delta);
+                if (vthp)
+                    ontime_bound_row<true>(W, vthp, rail_row_.data(), rail_row_.data(), sg, dl, qe, amb, k);
+                else
+                    ontime_bound_row<false>(W, vthp, rail_row_.data(), rail_row_.data(), sg, dl, qe, amb, k);
+                any_amb = true;
             }
         }
     });
     // Watched nodes: held at the rail, σ_i = g·a_i (as substep() records them).
     for (std::size_t k = 0; k < watched_.size(); ++k) {
         const cv::Point n = watched_[k];
-        watched_steps_[k].push_back({s.stretch, s.t, h, g, s.win, fl, g * (*in.slew_v_per_s)(n.y, n.x),
-                                     (*P.va_v)(n.y, n.x), (*P.q_s)(n.y, n.x), (*P.on)(n.y, n.x) != 0});
+        double q = q_watched[k];
+        for (int j = 0; j < ns; ++j) {
+            const Sub& s = subs[std::size_t(j)];
+            q += g * steps[std::size_t(j)].ton;
+            watched_steps_[k].push_back({s.stretch, s.t, h, g, s.win, fl, g * (*in.slew_v_per_s)(n.y, n.x),
+                                         (*P.va_v)(n.y, n.x), q, (*P.on)(n.y, n.x) != 0});
+        }
     }
-    const double local_max = 0.0;
-    for (const Part& pt : part_) {
-        rep.photo_charge_c += pt.photo;
-        rep.clipped_charge_c += pt.clipped;
-    }
-    e_bound_v_ = e0 + local_max + third;
+    for (int k = 0; k < ns; ++k)
+        for (const Part& pt : part_) {
+            rep.photo_charge_c += pt.photo;
+            rep.clipped_charge_c += pt.clipped;
+        }
+    e_bound_v_ = e;
 }
 
 void OffLeakageSolver::neighbour_sum_row(const double* up, const double* r, const double* dn, double* o) const
@@ -746,28 +823,9 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 bound_row(W, kp, qns, qq, v0p, v1p, sg, rs, d, cb, dl, BoundTerms{h, fl, e0, e_prov, third});
                 double lm = pt.local_max;
                 for (int x = 0; x < W; ++x) lm = std::max(lm, cb[x]);
-                if constexpr (kQbound) {
-                    for (int x = 0; x < W; ++x) {
-                        // Buffer on-time: within the sub-step the exact node lies within
-                        // delta of the model ramp.
-                        kernels::Thresholds th = th_u;
-                        if constexpr (kVth) th = kernels::make_thresholds(vthp[x], hyst);
-                        const double v0 = v0p[x], v1 = v1p[x];
-                        const double delta = dl[x];
-                        const double lo = std::min(v0, v1) - delta, hi = std::max(v0, v1) + delta;
-                        const bool near = (lo <= th.fall_v && th.fall_v <= hi) || (lo <= th.rise_v && th.rise_v <= hi);
-                        if (amb[x]) {
-                            qe[x] += g * win;
-                        } else if (near) {
-                            const double sgm = std::abs(sg[x]);
-                            qe[x] +=
-                                g * (sgm > 0 ? std::min(win, 2.0 * delta / sgm * (th.fall_v == th.rise_v ? 1.0 : 2.0))
-                                             : win);
-                        }
-                        const bool in_band = v1 >= th.fall_v - delta && v1 <= th.rise_v + delta;
-                        amb[x] = ((amb[x] || near) && in_band) ? 1 : 0;
-                    }
-                }
+                if constexpr (kQbound)
+                    ontime_bound_row<kVth>(W, vthp, v0p, v1p, sg, dl, qe, amb,
+                                           OnTimeTerms{g, win, th_u.fall_v, th_u.rise_v, 0.5 * hyst});
                 pt.local_max = lm;
                 std::copy(v1p, v1p + W, v0p);
             }

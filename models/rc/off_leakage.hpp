@@ -46,8 +46,9 @@
 // clipped ramp evaluated by step_segment: bit for bit the ideal pass.
 //
 // A sub-step that starts with the whole grid at the rail (every Va bit for bit
-// VL_a, falling, buffer off) carries no current: it takes a one-pass shortcut
-// with the same results bit for bit (OffLeakageOptions::rail_shortcut).
+// VL_a, falling, buffer off) carries no current and leaves the grid there: the
+// rest of the stretch takes a one-pass shortcut with the same results bit for
+// bit (OffLeakageOptions::rail_shortcut).
 #pragma once
 
 #include "kernels/pixel_model.hpp"
@@ -128,8 +129,9 @@ struct OffLeakageOptions {
     // Largest sub-step as a fraction of 1/κ (κ = max_i Σ_j G_ij/C_i: the
     // fastest node's leakage rate, 4/(R_off·C_a) for a uniform grid).
     double max_step_rel = 0.05;
-    // Sub-steps that start with the whole grid at the rail (no current in the
-    // network) take a one-pass shortcut with the same results bit for bit;
+    // Once a sub-step starts with the whole grid at the rail (no current in
+    // the network), the rest of the stretch takes a one-pass shortcut with
+    // the same results bit for bit;
     // false forces the general path (tests compare the two).
     bool rail_shortcut = true;
 };
@@ -189,7 +191,9 @@ private:
     void neighbour_sum_row(const double* up, const double* r, const double* dn, double* o) const;
     // Every node bit for bit at VL_a, falling (g·a_i > 0), buffer off.
     bool grid_at_rail(const LeakagePlanes& P, const LeakageInputs& in, double gain);
-    void rail_substep(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep);
+    // The rest of a stretch (subs) with the grid at the rail, in one pass.
+    void rail_substeps(const LeakagePlanes& P, const LeakageInputs& in, const std::vector<Sub>& subs,
+                       LeakageReport& rep);
     void uncoupled(const LeakagePlanes& P, const LeakageInputs& in, const Sub& s, LeakageReport& rep);
     double g_right(int y, int x) const;  // between (x,y) and (x+1,y)
     double g_down(int y, int x) const;   // between (x,y) and (x,y+1)
@@ -213,6 +217,13 @@ private:
     std::vector<std::uint8_t> fast_;     // per row block: the corrector's common-case flags of a row
     std::vector<double> rail_row_;       // a row of VL_a (grid_at_rail)
     std::vector<std::uint8_t> off_row_;  // a row of buffers off (grid_at_rail)
+    std::vector<Sub> rail_subs_;         // rail_substeps' sub-steps
+    // Per rail sub-step: δ = e0 + (Q_i + loc2) + third with Q_i = loc2 = 0 (V), the
+    // window and the forced on-time (s).
+    struct RailStep {
+        double delta, win, ton;
+    };
+    std::vector<RailStep> rail_steps_;
     cv::Mat_<std::uint8_t> ambiguous_;
     std::vector<cv::Point> watched_;
     std::vector<std::vector<WatchedStep>> watched_steps_;

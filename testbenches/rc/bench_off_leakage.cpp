@@ -59,15 +59,18 @@ void BM_off_leakage_frame(benchmark::State& st)
 
 }  // namespace
 
-// Args: width, height, log10(R_off / Ohm).  R_off*C_a = 0.2 s, 2 s, 20 s.
+// Args: width, height, log10(R_off / Ohm).  R_off*C_a = 0.02 s, 0.2 s, 2 s, 20 s.
 BENCHMARK(BM_off_leakage_frame)
+    ->Args({320, 240, 12})
     ->Args({320, 240, 13})
     ->Args({320, 240, 14})
     ->Args({320, 240, 15})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-SEHDR_BENCH_RATIO("BM_off_leakage_frame/320/240/14/real_time", "BM_frame/320/240/real_time", 20.0,
-                  "QVGA frame with R_off = 1e14 Ohm vs the ideal pass");
+SEHDR_BENCH_RATIO("BM_off_leakage_frame/320/240/12/real_time", "BM_frame/320/240/real_time", 20.0,
+                  "QVGA frame with R_off = 1e12 Ohm vs the ideal pass");
 SEHDR_BENCH_RATIO("BM_off_leakage_frame/320/240/13/real_time", "BM_frame/320/240/real_time", 20.0,
                   "QVGA frame with R_off = 1e13 Ohm vs the ideal pass");
+SEHDR_BENCH_RATIO("BM_off_leakage_frame/320/240/14/real_time", "BM_frame/320/240/real_time", 20.0,
+                  "QVGA frame with R_off = 1e14 Ohm vs the ideal pass");

@@ -378,82 +378,93 @@ bool bits_equal(double a, double b)
 TEST_CASE("A grid wholly at the rail: the one-pass shortcut gives the general sub-step's planes and report bit for bit")
 {
     // Bright nodes from a low uniform start with their buffers off: within the
-    // first stretch every node reaches the rail, so the later sub-steps start
-    // with the grid at the rail (the shortcut's condition); thresholds just
-    // above the rail keep the on-time bound's near and ambiguous cases busy.
-    for (const bool mismatched : {false, true})
-        for (const bool forced : {false, true}) {
-            INFO("mismatched: " << mismatched << ", forced on: " << forced);
-            Scene out[2];
-            LeakageReport rep[2][3];
-            std::vector<std::vector<WatchedStep>> watched[2];
-            for (int k = 0; k < 2; ++k) {
-                Scene& s = out[k];
-                s = make_scene(21, 19, 5);
-                for (auto& a : s.slew) a += 100.0;
-                for (auto& v : s.vth) v = 0.002 + 0.1 * (v - 0.75);
-                s.va.setTo(0.05);
-                s.on.setTo(0);
-                OffLeakageNetwork net{21, 19, 1e12, kC, {}, {}};
-                if (mismatched) {
-                    net.c_a_plane.create(19, 21);
-                    for (int y = 0; y < 19; ++y)
-                        for (int x = 0; x < 21; ++x)
-                            net.c_a_plane(y, x) = kC * (1.0 + 0.1 * std::sin(0.9 * x + 0.4 * y));
-                }
-                OffLeakageOptions opt;
-                opt.rail_shortcut = k == 0;
-                OffLeakageSolver sol(net, opt);
-                sol.set_watched({{0, 0}, {7, 5}, {20, 18}});
-                const LeakageInputs in{&s.slew, &s.vth, 0.002, 0.001, 0.0, forced};
-                for (int call = 0; call < 3; ++call) {
-                    rep[k][call] = sol.advance(planes_of(s), in, kStretches);
-                    if (call == 2) watched[k] = sol.watched_steps();
-                    if (call == 0 && k == 0) {
-                        // The shortcut's condition holds from here on.
-                        CHECK(cv::countNonZero(s.va) == 0);
-                        CHECK(cv::countNonZero(s.on) == 0);
+    // first stretch every node reaches the rail, so the later sub-steps of
+    // every stretch start with the grid at the rail (the shortcut's condition:
+    // the rest of the stretch in one pass); thresholds just above the rail
+    // keep the on-time bound's near and ambiguous cases busy.  Thresholds:
+    // 0 a plane just above the rail, 1 uniform just above it, 2 uniform far
+    // above it, from a start above it with the buffers on (the nodes cross it
+    // in the first sub-steps, some ending them ambiguous, then fall to the
+    // rail: the shortcut's "far from both switching points" case).
+    for (const int thresholds : {0, 1, 2})
+        for (const bool mismatched : {false, true})
+            for (const bool forced : {false, true}) {
+                INFO("thresholds: " << thresholds << ", mismatched: " << mismatched << ", forced on: " << forced);
+                Scene out[2];
+                LeakageReport rep[2][3];
+                std::vector<std::vector<WatchedStep>> watched[2];
+                for (int k = 0; k < 2; ++k) {
+                    Scene& s = out[k];
+                    s = make_scene(21, 19, 5);
+                    for (auto& a : s.slew) a += 100.0;
+                    for (auto& v : s.vth) v = 0.002 + 0.1 * (v - 0.75);
+                    s.va.setTo(thresholds == 2 ? 0.8 : 0.05);
+                    s.on.setTo(thresholds == 2 ? 1 : 0);
+                    OffLeakageNetwork net{21, 19, 1e12, kC, {}, {}};
+                    if (mismatched) {
+                        net.c_a_plane.create(19, 21);
+                        for (int y = 0; y < 19; ++y)
+                            for (int x = 0; x < 21; ++x)
+                                net.c_a_plane(y, x) = kC * (1.0 + 0.1 * std::sin(0.9 * x + 0.4 * y));
+                    }
+                    OffLeakageOptions opt;
+                    opt.rail_shortcut = k == 0;
+                    OffLeakageSolver sol(net, opt);
+                    sol.set_watched({{0, 0}, {7, 5}, {20, 18}});
+                    const LeakageInputs in{&s.slew,
+                                           thresholds == 0 ? &s.vth : nullptr,
+                                           thresholds == 2 ? 0.75 : 0.002,
+                                           thresholds == 2 ? 0.03 : 0.001,
+                                           0.0,
+                                           forced};
+                    for (int call = 0; call < 3; ++call) {
+                        rep[k][call] = sol.advance(planes_of(s), in, kStretches);
+                        if (call == 2) watched[k] = sol.watched_steps();
+                        if (call == 0 && k == 0) {
+                            // The shortcut's condition holds from here on.
+                            CHECK(cv::countNonZero(s.va) == 0);
+                            CHECK(cv::countNonZero(s.on) == 0);
+                        }
                     }
                 }
-            }
-            CHECK(same_bits(out[0].va, out[1].va));
-            CHECK(same_bits(out[0].on, out[1].on));
-            CHECK(same_bits(out[0].q, out[1].q));
-            CHECK(same_bits(out[0].tint, out[1].tint));
-            CHECK(same_bits(out[0].qerr, out[1].qerr));
-            for (int call = 0; call < 3; ++call) {
-                CHECK(rep[0][call].substeps == rep[1][call].substeps);
-                CHECK(bits_equal(rep[0][call].va_bound_v, rep[1][call].va_bound_v));
-                CHECK(bits_equal(rep[0][call].max_q_error_s, rep[1][call].max_q_error_s));
-                CHECK(bits_equal(rep[0][call].clipped_charge_c, rep[1][call].clipped_charge_c));
-                CHECK(bits_equal(rep[0][call].photo_charge_c, rep[1][call].photo_charge_c));
-            }
-            // Watched nodes (probes) record the same ramps.
-            REQUIRE(watched[0].size() == watched[1].size());
-            for (std::size_t n = 0; n < watched[0].size(); ++n) {
-                REQUIRE(watched[0][n].size() == watched[1][n].size());
-                for (std::size_t i = 0; i < watched[0][n].size(); ++i) {
-                    const WatchedStep &a = watched[0][n][i], &b = watched[1][n][i];
-                    CHECK(a.stretch == b.stretch);
-                    CHECK(a.on1 == b.on1);
-                    for (const auto& [u, v] : {std::pair{a.t_s, b.t_s},
-                                               {a.h_s, b.h_s},
-                                               {a.gain, b.gain},
-                                               {a.window_s, b.window_s},
-                                               {a.v0_v, b.v0_v},
-                                               {a.sigma_v_per_s, b.sigma_v_per_s},
-                                               {a.v1_v, b.v1_v},
-                                               {a.q1_s, b.q1_s}})
-                        CHECK(bits_equal(u, v));
+                CHECK(same_bits(out[0].va, out[1].va));
+                CHECK(same_bits(out[0].on, out[1].on));
+                CHECK(same_bits(out[0].q, out[1].q));
+                CHECK(same_bits(out[0].tint, out[1].tint));
+                CHECK(same_bits(out[0].qerr, out[1].qerr));
+                for (int call = 0; call < 3; ++call) {
+                    CHECK(rep[0][call].substeps == rep[1][call].substeps);
+                    CHECK(bits_equal(rep[0][call].va_bound_v, rep[1][call].va_bound_v));
+                    CHECK(bits_equal(rep[0][call].max_q_error_s, rep[1][call].max_q_error_s));
+                    CHECK(bits_equal(rep[0][call].clipped_charge_c, rep[1][call].clipped_charge_c));
+                    CHECK(bits_equal(rep[0][call].photo_charge_c, rep[1][call].photo_charge_c));
                 }
+                // Watched nodes (probes) record the same ramps.
+                REQUIRE(watched[0].size() == watched[1].size());
+                for (std::size_t n = 0; n < watched[0].size(); ++n) {
+                    REQUIRE(watched[0][n].size() == watched[1][n].size());
+                    for (std::size_t i = 0; i < watched[0][n].size(); ++i) {
+                        const WatchedStep &a = watched[0][n][i], &b = watched[1][n][i];
+                        CHECK(a.stretch == b.stretch);
+                        CHECK(a.on1 == b.on1);
+                        for (const auto& [u, v] : {std::pair{a.t_s, b.t_s},
+                                                   {a.h_s, b.h_s},
+                                                   {a.gain, b.gain},
+                                                   {a.window_s, b.window_s},
+                                                   {a.v0_v, b.v0_v},
+                                                   {a.sigma_v_per_s, b.sigma_v_per_s},
+                                                   {a.v1_v, b.v1_v},
+                                                   {a.q1_s, b.q1_s}})
+                            CHECK(bits_equal(u, v));
+                    }
+                }
+                // Not a trivial comparison: charge is lost at the rail, the bound of the
+                // first sub-steps carries over and the on-time bound (or, forced on,
+                // the integration time) accumulates.
+                CHECK(rep[0][2].clipped_charge_c > 0);
+                CHECK(rep[0][2].va_bound_v > 0);
+                CHECK(cv::norm(forced ? out[0].tint : out[0].qerr, cv::NORM_INF) > 0);
             }
-            // Not a trivial comparison: charge is lost at the rail, the bound of the
-            // first sub-steps carries over and the on-time bound (or, forced on,
-            // the integration time) accumulates.
-            CHECK(rep[0][2].clipped_charge_c > 0);
-            CHECK(rep[0][2].va_bound_v > 0);
-            CHECK(cv::norm(forced ? out[0].tint : out[0].qerr, cv::NORM_INF) > 0);
-        }
 }
 
 TEST_CASE("Watched nodes: each sub-step's ramp as the planes follow it, planes unchanged bit for bit")
