@@ -152,9 +152,10 @@ SEHDR_WIDE void common_ramp_row(int W, const double* __restrict v0p, const doubl
         const double t_c = std::min(t_hit, h);
         const double a0 = v0 - wsx;
         const double dev_rail = h * std::abs(fl - wsx);
-        const double dev_line = lin_abs_sel(a0, lin - wsx, h);
-        const double dev_clip = lin_abs_sel(a0, v0 - sigma * t_c - wsx, t_c) + (h - t_c) * std::abs(fl - wsx);
-        const double dev = !above ? dev_rail : unclipped ? dev_line : dev_clip;
+        // The linear part once, on the operands of the case that applies
+        // (above all along: to lin over h; clipping: to the rail over t_c).
+        const double lin_part = lin_abs_sel(a0, unclipped ? lin - wsx : v0 - sigma * t_c - wsx, unclipped ? h : t_c);
+        const double dev = !above ? dev_rail : unclipped ? lin_part : lin_part + (h - t_c) * std::abs(fl - wsx);
         qp[x] += ok ? g * ton : 0.0;
         if constexpr (kTint) tp[x] += ok ? ton : 0.0;
         vp[x] = v1;
