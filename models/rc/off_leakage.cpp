@@ -209,6 +209,24 @@ SEHDR_WIDE void bound_row(int W, const double* __restrict kp, const double* __re
     }
 }
 
+// max(m0, v[0], ..., v[W−1]) as the chain m = std::max(m, v[x]) gives it, in
+// eight lanes so that it vectorises: max is exact, and with m0 ≥ +0 and not
+// NaN (as every caller's is) the lanes keep what the chain keeps (a NaN is
+// passed over, −0 never replaces +0), so the value is the same bit for bit.
+SEHDR_WIDE double row_max(int W, const double* __restrict v, double m0)
+{
+    constexpr int kLanes = 8;
+    double m[kLanes];
+    for (double& l : m) l = m0;
+    int x = 0;
+    for (; x + kLanes <= W; x += kLanes)
+        for (int l = 0; l < kLanes; ++l) m[l] = std::max(m[l], v[x + l]);
+    for (int l = 0; x < W; ++x, ++l) m[l] = std::max(m[l], v[x]);
+    double r = m[0];
+    for (int l = 1; l < kLanes; ++l) r = std::max(r, m[l]);
+    return r;
+}
+
 // The buffer on-time bound of one row (sweep 4 and the rail pass),
 // branch-free so that it vectorises.  Within the sub-step the exact node lies
 // within δ_i (dl) of the model ramp from v0 to v1 at slew σ_i (sg): its
@@ -779,13 +797,11 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
             const double* kp = kappa_i_[y];
             const double* up = u_[y];
             const double* iup = iu_[y];
-            double rm = pt.r_max;
             for (int x = 0; x < W; ++x) {
                 rs[x] += 2.0 * kp[x] * up[x];
                 qq[x] += 2.0 * kp[x] * iup[x];
-                rm = std::max(rm, rs[x]);
             }
-            pt.r_max = rm;
+            pt.r_max = row_max(W, rs, pt.r_max);
         }
     });
     double r_max = 0;
@@ -822,8 +838,7 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 double* cb = qns + W;
                 double* dl = cb + W;
                 bound_row(W, kp, qns, qq, v0p, v1p, sg, rs, d, cb, dl, BoundTerms{h, fl, e0, e_prov, third});
-                double lm = pt.local_max;
-                for (int x = 0; x < W; ++x) lm = std::max(lm, cb[x]);
+                const double lm = row_max(W, cb, pt.local_max);
                 if constexpr (kQbound)
                     ontime_bound_row<kVth>(W, vthp, v0p, v1p, sg, dl, qe, amb,
                                            OnTimeTerms{g, win, th_u.fall_v, th_u.rise_v, 0.5 * hyst});
