@@ -209,6 +209,14 @@ SEHDR_WIDE void bound_row(int W, const double* __restrict kp, const double* __re
     }
 }
 
+// How many nodes of a row fall (g·a_i > 0): grid_at_rail's scan of the slews.
+SEHDR_WIDE int count_falling(int W, const double* __restrict ap, double gain)
+{
+    int n = 0;
+    for (int x = 0; x < W; ++x) n += gain * ap[x] > 0.0 ? 1 : 0;
+    return n;
+}
+
 // max(m0, v[0], ..., v[W−1]) as the chain m = std::max(m, v[x]) gives it, in
 // eight lanes so that it vectorises: max is exact, and with m0 ≥ +0 and not
 // NaN (as every caller's is) the lanes keep what the chain keeps (a NaN is
@@ -504,10 +512,7 @@ bool OffLeakageSolver::grid_at_rail(const LeakagePlanes& P, const LeakageInputs&
         // Va bit for bit VL_a, every buffer off, every node falling.
         if (std::memcmp((*P.va_v)[y], rail_row_.data(), sizeof(double) * std::size_t(W)) != 0) return false;
         if (std::memcmp((*P.on)[y], off_row_.data(), std::size_t(W)) != 0) return false;
-        const double* ap = (*in.slew_v_per_s)[y];
-        int falling = 0;
-        for (int x = 0; x < W; ++x) falling += gain * ap[x] > 0.0 ? 1 : 0;
-        if (falling != W) return false;
+        if (count_falling(W, (*in.slew_v_per_s)[y], gain) != W) return false;
     }
     return true;
 }
