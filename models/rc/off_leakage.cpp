@@ -235,6 +235,18 @@ SEHDR_WIDE double row_max(int W, const double* __restrict v, double m0)
     return r;
 }
 
+// Sweep 3's sups and integrals of one row: rs += 2κ_i·u_i, qq += 2κ_i·U_i;
+// returns max(m0, rs) (row_max).
+SEHDR_WIDE double residual_row(int W, const double* __restrict kp, const double* __restrict up,
+                               const double* __restrict iup, double* __restrict rs, double* __restrict qq, double m0)
+{
+    for (int x = 0; x < W; ++x) {
+        rs[x] += 2.0 * kp[x] * up[x];
+        qq[x] += 2.0 * kp[x] * iup[x];
+    }
+    return row_max(W, rs, m0);
+}
+
 // The buffer on-time bound of one row (sweep 4 and the rail pass),
 // branch-free so that it vectorises.  Within the sub-step the exact node lies
 // within δ_i (dl) of the model ramp from v0 to v1 at slew σ_i (sg): its
@@ -799,14 +811,7 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
             double* qq = q_[y];
             inflow_row(u_, y, rs);
             inflow_row(iu_, y, qq);
-            const double* kp = kappa_i_[y];
-            const double* up = u_[y];
-            const double* iup = iu_[y];
-            for (int x = 0; x < W; ++x) {
-                rs[x] += 2.0 * kp[x] * up[x];
-                qq[x] += 2.0 * kp[x] * iup[x];
-            }
-            pt.r_max = row_max(W, rs, pt.r_max);
+            pt.r_max = residual_row(W, kappa_i_[y], u_[y], iu_[y], rs, qq, pt.r_max);
         }
     });
     double r_max = 0;
