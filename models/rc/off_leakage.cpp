@@ -656,7 +656,8 @@ void OffLeakageSolver::rail_substeps(const LeakagePlanes& P, const LeakageInputs
     e_bound_v_ = e;
 }
 
-void OffLeakageSolver::neighbour_sum_row(const double* up, const double* r, const double* dn, double* o) const
+SEHDR_WIDE void OffLeakageSolver::neighbour_sum_row(const double* up, const double* r, const double* dn,
+                                                    double* o) const
 {
     // r_i + left + right + up + down, in that order (a missing neighbour adds nothing).
     const int W = net_.width;
