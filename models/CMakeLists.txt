@@ -86,9 +86,12 @@ target_sources(sehdr_app PRIVATE app/characterize_analysis.cpp app/characterize_
   ${CMAKE_CURRENT_BINARY_DIR}/presets_embed.cpp)
 target_sources(sehdr_app PRIVATE app/redistribution_command.cpp)  # sehdr redistribution
 
-add_executable(sehdr app/main.cpp app/lazy_imgcodecs.cpp app/large_array_new.cpp)
+add_executable(sehdr app/main.cpp app/lazy_imgcodecs.cpp app/lazy_imgproc.cpp app/large_array_new.cpp)
 target_link_libraries(sehdr PRIVATE sehdr_app CLI11::CLI11 ${CMAKE_DL_LIBS})
-# Start-up: image codecs load on first use (app/lazy_imgcodecs.cpp); --as-needed drops the eager dependency.
+# Start-up: image codecs, image processing and photo load on first use (app/lazy_imgcodecs.cpp,
+# app/lazy_imgproc.cpp); --as-needed drops the eager dependencies.
 target_link_options(sehdr PRIVATE -Wl,--as-needed)
 target_compile_definitions(sehdr PRIVATE SEHDR_IMGCODECS_LIB="$<TARGET_SONAME_FILE_NAME:opencv_imgcodecs>")
+target_compile_definitions(sehdr PRIVATE SEHDR_IMGPROC_LIB="$<TARGET_SONAME_FILE_NAME:opencv_imgproc>"
+  SEHDR_PHOTO_LIB="$<TARGET_SONAME_FILE_NAME:opencv_photo>")
 set_target_properties(sehdr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

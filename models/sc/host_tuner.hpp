@@ -1,7 +1,7 @@
 // host_tuner: the host PC closing the loop (docs/design.md §5).
 //
 // Receives each frame from the FPGA over the host link (TLM target), measures
-// it (histogram with cv::calcHist, sat_pixels, the configured criterion),
+// it (histogram with the counts of cv::calcHist, sat_pixels, the configured criterion),
 // runs the tuning policy on the T_adj the frame was *captured* with, and
 // writes the next T_adj back to the FPGA (TLM initiator) with the host compute
 // time and the link latency annotated; every response status is checked.

@@ -3,6 +3,8 @@
 add_library(sehdr_tuner STATIC
   tuner_config.cpp
   histogram_math.cpp
+  code_histogram.cpp  # the counts of cv::calcHist, without libopencv_imgproc
+  hist_correlation.cpp  # cv::compareHist HISTCMP_CORREL, bit for bit
   cdf_criteria.cpp
   literal_criteria.cpp
   criterion.cpp
@@ -16,5 +18,5 @@ add_library(sehdr_tuner STATIC
   policy.cpp
 )
 target_include_directories(sehdr_tuner PUBLIC ${CMAKE_SOURCE_DIR}/models)
-target_link_libraries(sehdr_tuner PUBLIC opencv_core opencv_imgproc sehdr_config
+target_link_libraries(sehdr_tuner PUBLIC opencv_core sehdr_config
                       nlohmann_json::nlohmann_json)

@@ -1,8 +1,7 @@
 #include "tuner/cdf_criteria.hpp"
 
+#include "tuner/hist_correlation.hpp"
 #include "tuner/histogram_math.hpp"
-
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -26,8 +25,9 @@ double PinnedCdfCorrelation::evaluate(const cv::Mat& hist) const
         cum += v.h[j];
         c[j + 1] = static_cast<float>(cum / v.total);
     }
-    // The paper's tool: OpenCV's correlation, on the CDF instead of the histogram.
-    return cv::compareHist(cdf_, ideal_, cv::HISTCMP_CORREL);
+    // The paper's tool: OpenCV's correlation (the same value, without
+    // libopencv_imgproc), on the CDF instead of the histogram.
+    return correl_like_opencv(c, ideal_.ptr<float>(), n);
 }
 
 namespace {

@@ -8,7 +8,8 @@
 
 namespace sehdr::tuner {
 
-// Default `corr`: cv::compareHist(HISTCMP_CORREL) of the origin-pinned CDF
+// Default `corr`: cv::compareHist(HISTCMP_CORREL) (computed bit for bit by
+// correl_like_opencv, tuner/hist_correlation.hpp) of the origin-pinned CDF
 // (B+1 points: C[-1] = 0, C[0..B-1]) with the ideal (0, 1/B, ..., 1).  The
 // pinned origin keeps the image CDF's variance non-zero even when all pixels
 // fall in bin 0 (otherwise correlation would be 0/0 there).  Range [0, 1]:

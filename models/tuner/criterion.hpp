@@ -22,7 +22,7 @@ public:
     virtual std::string name() const = 0;
     // hist: 1×B or B×1, CV_32FC1, continuous (as cv::calcHist writes it), counts
     // >= 0, B >= 2, total > 0 (otherwise std::invalid_argument).
-    // Not thread-safe on one instance: criteria that call cv::compareHist keep
+    // Not thread-safe on one instance: criteria that correlate with a reference histogram keep
     // their scratch arrays as members so that no frame allocates.
     virtual double evaluate(const cv::Mat& hist) const = 0;
 };

@@ -1,5 +1,7 @@
 // The literal readings of the paper's corr, kept to show why they cannot drive
 // the flowchart (docs/models/tuner.md, "Why the literal readings fail").
+// cv::compareHist below names the value; it is computed by correl_like_opencv
+// (tuner/hist_correlation.hpp), bit for bit the same.
 #pragma once
 
 #include "tuner/criterion.hpp"

@@ -2,7 +2,7 @@
 
 #include "config/param_registry.hpp"
 
-#include <opencv2/imgproc.hpp>
+#include <opencv2/core.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -78,33 +78,32 @@ int MetricsEngine::bands_for(std::int64_t pixels) const
 void MetricsEngine::histogram_of(const cv::Mat& codes)
 {
     cv::Mat& hist = fold_.empty() ? hist_ : code_hist_;
-    const int channels[] = {0};
-    const int sizes[] = {calc_bins_};
-    const float range[] = {0.0f, static_cast<float>(top_ + 1)};  // upper bound exclusive
-    const float* ranges[] = {range};
     const int bands = std::min(bands_for(static_cast<std::int64_t>(codes.total())), codes.rows);
+    if (band_counts_.empty()) band_counts_.emplace_back(bits_, calc_bins_);
     if (bands <= 1) {
-        cv::calcHist(&codes, 1, channels, cv::noArray(), hist, 1, sizes, ranges, true, false);
+        band_counts_[0].clear();
+        band_counts_[0].add(codes);
+        band_counts_[0].write(hist.ptr<float>());
         fold();
         return;
     }
-    // calcHist is one scalar pass whose increments serialise when neighbouring
-    // pixels share a bin (smooth or saturated areas: 2 ns/pixel on a flat
-    // frame, 0.3 ns on noise); independent bands on separate cores halve it.
-    if (static_cast<int>(band_hist_.size()) < bands) band_hist_.resize(bands);
+    // Counting is one pass whose increments serialise when neighbouring pixels
+    // share a bin (smooth or saturated areas); independent bands on separate
+    // cores halve it.
+    while (static_cast<int>(band_counts_.size()) < bands) band_counts_.emplace_back(bits_, calc_bins_);
     cv::parallel_for_(
         cv::Range(0, bands),
         [&](const cv::Range& r) {
             for (int b = r.start; b < r.end; ++b) {
                 const cv::Mat band = codes.rowRange(codes.rows * b / bands, codes.rows * (b + 1) / bands);
-                cv::calcHist(&band, 1, channels, cv::noArray(), band_hist_[b], 1, sizes, ranges, true, false);
+                band_counts_[static_cast<std::size_t>(b)].clear();
+                band_counts_[static_cast<std::size_t>(b)].add(band);
             }
         },
         bands);
-    // Integer counts below 2^24: the float sum is exact, so any band count
-    // gives the same histogram.
-    band_hist_[0].copyTo(hist);
-    for (int b = 1; b < bands; ++b) cv::add(hist, band_hist_[b], hist);
+    // Integer counts: any band count gives the same histogram.
+    for (int b = 1; b < bands; ++b) band_counts_[0].add(band_counts_[static_cast<std::size_t>(b)]);
+    band_counts_[0].write(hist.ptr<float>());
     fold();
 }
 
@@ -162,7 +161,8 @@ void MetricsEngine::measure(const cv::Mat& codes, FrameMetrics& out)
     double total = 0.0;
     for (int j = 0; j < counted.rows * counted.cols; ++j) total += hc[j];
     const float* h = hist_.ptr<float>();
-    // calcHist drops values outside the range silently; refuse instead.
+    // Codes above the top are not counted (as calcHist drops values outside its
+    // range); refuse them instead.
     if (total != static_cast<double>(codes.total()))
         throw std::out_of_range("MetricsEngine: " + std::to_string(static_cast<double>(codes.total()) - total) +
                                 " pixel(s) above the top code " + std::to_string(top_));

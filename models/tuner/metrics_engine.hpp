@@ -1,6 +1,7 @@
-// Per-frame host metrics: histogram (cv::calcHist), saturated pixels, corr.
+// Per-frame host metrics: histogram (the counts of cv::calcHist), saturated pixels, corr.
 #pragma once
 
+#include "tuner/code_histogram.hpp"
 #include "tuner/criterion.hpp"
 
 #include <opencv2/core.hpp>
@@ -30,9 +31,9 @@ public:
     // the overlap, and sat = the codes k with round(255·k/top) = 255, so that
     // corr and sat do not depend on the ADC resolution) or a power of two in
     // [2, 2^adc_bits] (config::ConfigError naming tuner.histogram_bins otherwise);
-    // criterion not null.  histogram_threads (tuner.histogram_threads): cv::calcHist
-    // runs on that many row bands at once (cv::parallel_for_) and the band
-    // histograms are summed; 1 = one calcHist call on the whole frame; 0 = auto
+    // criterion not null.  histogram_threads (tuner.histogram_threads): the codes
+    // are counted on that many row bands at once (cv::parallel_for_) and the band
+    // counts are summed; 1 = one pass over the whole frame; 0 = auto
     // (cv::getNumThreads(), at most one band per 32768 pixels, so that a small
     // frame is not split below the cost of waking a worker).  Counts are
     // integers, so the result does not depend on the band count.
@@ -41,8 +42,7 @@ public:
     // codes: CV_8UC1 (adc_bits <= 8) or CV_16UC1, non-empty, every value in
     // [0, 2^bits − 1] (a value above the top code is a contract violation:
     // std::out_of_range).  Internal buffers are reused: after the first frame
-    // this code allocates nothing but the returned histogram vector (OpenCV's
-    // calcHist keeps a few small temporaries of its own).
+    // this code allocates nothing but the returned histogram vector.
     FrameMetrics measure(const cv::Mat& codes);
     // Same, into `out`: reuses out.histogram's capacity, so a caller that keeps
     // one FrameMetrics allocates nothing per frame.
@@ -54,7 +54,7 @@ public:
     bool folded() const { return !fold_.empty(); }
     int top_code() const { return top_; }
     const Criterion& criterion() const { return *criterion_; }
-    // The last cv::calcHist output: B×1 CV_32F.
+    // The last histogram (B×1 CV_32F, the counts cv::calcHist gives).
     const cv::Mat& histogram() const { return hist_; }
     // Row bands used for a frame of `pixels` pixels.
     int bands_for(std::int64_t pixels) const;
@@ -65,12 +65,12 @@ private:
     std::int64_t count_saturated(const cv::Mat& codes) const;
     int bits_, bins_, top_, threads_, calc_bins_;
     std::unique_ptr<Criterion> criterion_;
-    cv::Mat hist_;                    // the criterion's input (B bins)
-    cv::Mat code_hist_;               // one bin per code, when folded
-    std::vector<int> fold_;           // code -> lower 8-bit level it overlaps, when folded
-    std::vector<float> fold_frac_;    // share of that level (the rest goes one level up)
-    int sat_code_ = 0;                // first code counted as saturated, when folded
-    std::vector<cv::Mat> band_hist_;  // one calcHist output per band, reused
+    cv::Mat hist_;                            // the criterion's input (B bins)
+    cv::Mat code_hist_;                       // one bin per code, when folded
+    std::vector<int> fold_;                   // code -> lower 8-bit level it overlaps, when folded
+    std::vector<float> fold_frac_;            // share of that level (the rest goes one level up)
+    int sat_code_ = 0;                        // first code counted as saturated, when folded
+    std::vector<CodeHistogram> band_counts_;  // integer counts per row band, reused (>= 1)
 };
 
 }  // namespace sehdr::tuner

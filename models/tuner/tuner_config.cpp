@@ -90,8 +90,8 @@ void register_tuner_params(config::Registry& reg, TunerConfig& cfg)
                   "two not above 2^adc.bits (sat = top code)");
     reg.add_int("tuner.histogram_threads", &cfg.histogram_threads, d.histogram_threads)
         .range(0, 256)
-        .describe("row bands histogrammed concurrently (cv::calcHist per band, summed); 1 = "
-                  "one calcHist call; 0 = auto (OpenCV threads, >= 32768 pixels per band); "
+        .describe("row bands histogrammed concurrently (counted per band, summed); 1 = "
+                  "one pass; 0 = auto (OpenCV threads, >= 32768 pixels per band); "
                   "changes the host compute time only, never a result");
     reg.add_enum("tuner.locked_tracking", &cfg.locked_tracking, d.locked_tracking, names(LockedTracking{}))
         .describe("locked phase: hold = compare with the metrics of the locked optimum; "

@@ -49,9 +49,9 @@ struct TunerConfig {
     // power of two not above 2^bits, so that every bin spans the same number of
     // codes and the flat ideal is really flat (sat = the top code).
     int histogram_bins = 0;
-    // tuner.histogram_threads [-]: row bands histogrammed at once (cv::calcHist
-    // per band under cv::parallel_for_, then summed); 1 = a single calcHist
-    // call (the paper's way); 0 = auto (OpenCV's thread count, at most one band
+    // tuner.histogram_threads [-]: row bands histogrammed at once (counted
+    // per band under cv::parallel_for_, then summed); 1 = a single pass over
+    // the frame (the paper's way); 0 = auto (OpenCV's thread count, at most one band
     // per 32768 pixels).  Does not change any result, only the host compute time.
     int histogram_threads = 0;
 

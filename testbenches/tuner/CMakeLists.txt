@@ -2,15 +2,16 @@
 sehdr_add_test(test_tuner
   SOURCES
     test_criteria.cpp
+    test_hist_kernels.cpp
     test_metrics.cpp
     test_paper_policy.cpp
     test_policy.cpp
     test_search_policies.cpp
     test_tuner_config.cpp
-  LIBS sehdr_tuner opencv_imgproc)
+  LIBS sehdr_tuner opencv_imgproc opencv_imgcodecs)
 
 target_sources(sehdr-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench_tuner.cpp)
-target_link_libraries(sehdr-bench PRIVATE sehdr_tuner)
+target_link_libraries(sehdr-bench PRIVATE sehdr_tuner opencv_imgproc)  # calcHist, GaussianBlur: the reference
 
 # The tuner policies in the closed loop, through the real binary: replay of
 # every policy, and decisions that do not depend on the ADC resolution.

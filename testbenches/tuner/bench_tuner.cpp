@@ -2,6 +2,7 @@
 // writing the next T_adj (calcHist + saturated count + criterion + policy step).
 // Target (docs/design.md §8): <= 30 us per QVGA frame; the paper reports 120 us on
 // an i7-2640M with OpenCV 2.4.
+#include "tuner/code_histogram.hpp"
 #include "tuner/metrics_engine.hpp"
 #include "tuner/policy.hpp"
 
@@ -135,6 +136,21 @@ void BM_tuner_calchist(benchmark::State& state)
     }
 }
 
+// The tuner's own count (the same histogram as calcHist), for comparison.
+void BM_tuner_code_histogram(benchmark::State& state)
+{
+    const int bits = static_cast<int>(state.range(0));
+    const cv::Mat frame = realistic_frame(bits);
+    sehdr::tuner::CodeHistogram counts(bits, 1 << bits);
+    std::vector<float> hist(static_cast<std::size_t>(1) << bits);
+    for (auto _ : state) {
+        counts.clear();
+        counts.add(frame);
+        counts.write(hist.data());
+        benchmark::DoNotOptimize(hist.data());
+    }
+}
+
 // The criterion alone on the frame's histogram, for the breakdown.
 void BM_tuner_criterion(benchmark::State& state, const char* criterion, int bits)
 {
@@ -198,6 +214,12 @@ const bool registered = [] {
 }();
 
 BENCHMARK(BM_tuner_calchist)
+    ->Arg(8)
+    ->Arg(10)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime()
+    ->ComputeStatistics("min", min_of);
+BENCHMARK(BM_tuner_code_histogram)
     ->Arg(8)
     ->Arg(10)
     ->Unit(benchmark::kMicrosecond)
