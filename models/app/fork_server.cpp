@@ -26,6 +26,8 @@
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <tbb/cache_aligned_allocator.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 extern char** environ;
@@ -194,6 +196,31 @@ void prepare_children_heap_impl()
         madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
 }
 
+// TBB creates its scheduler (market, the main thread's arena and dispatcher,
+// the thread-pool server, after a failed search of the library path for
+// libirml.so.1) on the first parallel loop of a process: done here, once, with
+// parallelism 1, so that no worker thread is started (fork keeps only the
+// calling thread); each child inherits it and starts its own workers on
+// demand, as a fresh process does.
+void warm_up_tbb_scheduler()
+{
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    tbb::parallel_for(0, 1, [](int) {});
+}
+
+// Threads of this process (/proc/self/status), 0 if unknown.
+int thread_count()
+{
+    std::FILE* f = std::fopen("/proc/self/status", "r");
+    if (!f) return 0;
+    char line[256];
+    int n = 0;
+    while (std::fgets(line, sizeof line, f))
+        if (std::sscanf(line, "Threads: %d", &n) == 1) break;
+    std::fclose(f);
+    return n;
+}
+
 }  // namespace
 
 // Page faults are most of a short run's cost outside its simulation (a run
@@ -224,6 +251,14 @@ int serve_forks(const CliMain& cli_main)
     {
         tbb::cache_aligned_allocator<char> a;
         a.deallocate(a.allocate(64), 64);
+    }
+    warm_up_tbb_scheduler();
+    // A server with a second thread would fork children whose TBB expects a
+    // worker that is not there: refuse to serve; the sweep then starts its
+    // points as fresh processes (ForkLauncher::run).
+    if (thread_count() > 1) {
+        std::fprintf(stderr, "sehdr: fork server: a thread was started during the warm-up; not serving\n");
+        return 1;
     }
     std::vector<std::string> fields;
     while (read_fields(kServerFd, fields)) {

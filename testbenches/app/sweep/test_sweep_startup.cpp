@@ -135,32 +135,38 @@ TEST_CASE(
 TEST_CASE("start-up: a lean default run and a forked sweep never load OpenCV's imgproc, photo or image codecs")
 {
     // The loader reports every library it opens (LD_DEBUG=files, on stderr):
-    // libopencv_core is there (the check sees libraries), the lazily loaded
+    // libsystemc is there (the check sees libraries), the lazily loaded
     // ones are not, because nothing of a sweep point calls them.
     const auto d = scratch("lazyopencv");
     const auto run =
         run_cli_env("LD_DEBUG=files ", std::string("run --quiet --frames 2 --out plain ") + kLean, d.string());
     REQUIRE(run.exit_code == 0);
-    CHECK_THAT(run.output, Catch::Contains("libopencv_core"));
+    CHECK_THAT(run.output, Catch::Contains("libsystemc"));
     for (const char* lib : {"libopencv_imgproc", "libopencv_photo", "libopencv_imgcodecs"}) {
         INFO(lib);
         CHECK_THAT(run.output, !Catch::Contains(lib));
     }
     write_text(d / "spec.yaml", "set: {run.frames: 2, array.width: 64, array.height: 48}\n"
                                 "grid: {noise.seed: [1, 2, 3]}\n");
-    const auto sweep =
-        run_cli_env("LD_DEBUG=files ", "sweep --quiet --no-plots --jobs 2 --spec spec.yaml --out sw", d.string());
-    REQUIRE(sweep.exit_code == 0);
-    // The sweep and its fork servers report here, each point in its stderr.txt.
-    std::string all = sweep.output;
-    for (const char* id : {"0000", "0001", "0002"}) {
-        const std::string point = read_text(d / "sw/points" / id / "stderr.txt");
-        CHECK_THAT(point, Catch::Contains("file="));  // the loader reports in the point too (TBB opens libirml)
-        all += point;
-    }
-    CHECK_THAT(all, Catch::Contains("libopencv_core"));
-    for (const char* lib : {"libopencv_imgproc", "libopencv_photo", "libopencv_imgcodecs"}) {
-        INFO(lib);
-        CHECK_THAT(all, !Catch::Contains(lib));
+    for (const char* mode : {"", " --fresh-processes"}) {
+        const std::string out = *mode ? "fresh" : "forked";
+        const auto sweep = run_cli_env(
+            "LD_DEBUG=files ",
+            "sweep --quiet --no-plots --jobs 2" + std::string(mode) + " --spec spec.yaml --out " + out, d.string());
+        INFO(out);
+        REQUIRE(sweep.exit_code == 0);
+        // The sweep and its fork servers report here, each point in its stderr.txt
+        // (a fresh point loads everything itself; a forked one nothing).
+        std::string all = sweep.output;
+        for (const char* id : {"0000", "0001", "0002"}) {
+            const std::string point = read_text(d / out / "points" / id / "stderr.txt");
+            if (*mode) CHECK_THAT(point, Catch::Contains("libsystemc"));
+            all += point;
+        }
+        CHECK_THAT(all, Catch::Contains("libsystemc"));
+        for (const char* lib : {"libopencv_imgproc", "libopencv_photo", "libopencv_imgcodecs"}) {
+            INFO(lib);
+            CHECK_THAT(all, !Catch::Contains(lib));
+        }
     }
 }
