@@ -95,3 +95,34 @@ target_compile_definitions(sehdr PRIVATE SEHDR_IMGCODECS_LIB="$<TARGET_SONAME_FI
 target_compile_definitions(sehdr PRIVATE SEHDR_IMGPROC_LIB="$<TARGET_SONAME_FILE_NAME:opencv_imgproc>"
   SEHDR_PHOTO_LIB="$<TARGET_SONAME_FILE_NAME:opencv_photo>")
 set_target_properties(sehdr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Start-up: OpenCV's core linked statically into the sehdr program (not the
+# libraries, tests or benches), which drops libopencv_core.so and the 13
+# libraries it brings (GLX, X11, xcb, LAPACK's Fortran runtime, ...) from every
+# process's loader; LAPACK, BLAS and zlib stay shared.  The modules loaded on
+# first use (app/lazy_*.cpp) bring the shared core with them: images read or
+# written through it, the same bytes (tested by the acceptance scenarios).
+# CMake links the shared core last for every target, so a link launcher swaps
+# it for the archive on the sehdr link line only (scripts/link_static_opencv_core.sh).
+option(SEHDR_STATIC_OPENCV_CORE "link OpenCV's core statically into the sehdr program (start-up)" ON)
+if(SEHDR_STATIC_OPENCV_CORE AND NOT SEHDR_SANITIZE)
+  get_target_property(sehdr_core_so opencv_core IMPORTED_LOCATION_RELEASE)
+  if(NOT sehdr_core_so)
+    get_target_property(sehdr_core_so opencv_core IMPORTED_LOCATION_NONE)
+  endif()
+  if(NOT sehdr_core_so)
+    get_target_property(sehdr_core_so opencv_core IMPORTED_LOCATION)
+  endif()
+  get_filename_component(sehdr_core_dir "${sehdr_core_so}" DIRECTORY)
+  find_file(SEHDR_OPENCV_CORE_ARCHIVE libopencv_core.a HINTS "${sehdr_core_dir}" NO_DEFAULT_PATH)
+  find_library(SEHDR_LAPACK NAMES liblapack.so.3 lapack)
+  find_library(SEHDR_BLAS NAMES libblas.so.3 blas)
+  find_library(SEHDR_ZLIB NAMES z)
+  if(sehdr_core_so AND SEHDR_OPENCV_CORE_ARCHIVE AND SEHDR_LAPACK AND SEHDR_BLAS AND SEHDR_ZLIB)
+    target_sources(sehdr PRIVATE app/opengl_stubs.cpp)
+    set_property(TARGET sehdr PROPERTY RULE_LAUNCH_LINK
+      "sh ${CMAKE_SOURCE_DIR}/scripts/link_static_opencv_core.sh ${sehdr_core_so} ${SEHDR_OPENCV_CORE_ARCHIVE} ${SEHDR_ZLIB} ${SEHDR_LAPACK} ${SEHDR_BLAS} --")
+  else()
+    message(STATUS "sehdr: OpenCV's static core or LAPACK/BLAS/zlib not found: the sehdr program links the shared core")
+  endif()
+endif()
