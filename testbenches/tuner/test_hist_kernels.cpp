@@ -26,7 +26,13 @@ using namespace sehdr::tuner;
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+std::uint64_t bits_of(double v)
+{
+    std::uint64_t u = 0;
+    std::memcpy(&u, &v, sizeof u);
+    return u;
+}
+bool same_bits(double a, double b) { return bits_of(a) == bits_of(b); }
 
 cv::Mat calc_hist(const cv::Mat& codes, int bits, int bins)
 {
