@@ -308,27 +308,23 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
         if (!f) throw std::runtime_error("cannot write summary.json");
     };
     j["plots"] = "off (output.plots = false)";
-    write_summary();  // the plot script reads it
-    if (cfg_.core.output.plots) {
-        const std::string script = std::string(SEHDR_SOURCE_DIR) + "/scripts/plot_run.py";
-        SpawnOptions opt;
-        opt.stdout_file = opt.stderr_file = dir_.path("plots.log");
-        const auto res = run_process({"/usr/bin/python3", script, dir_.path("frames.csv").parent_path().string()}, opt);
-        if (!res.ok()) {
-            // The plots are part of the run's outputs: without them the run failed.
-            std::string last;
-            std::ifstream log(*opt.stderr_file);
-            for (std::string l; std::getline(log, l);)
-                if (!l.empty()) last = l;
-            throw std::runtime_error(fmt::format("plot script {} failed ({}){}{}", script,
-                                                 res.started ? res.describe() : res.error, last.empty() ? "" : ": ",
-                                                 last));
-        }
-        j["plots"] = "rendered: index.md, plots/*.png";
+    write_summary();                      // the plot script reads it
+    if (!cfg_.core.output.plots) return;  // complete: written once (a lean sweep point)
+    const std::string script = std::string(SEHDR_SOURCE_DIR) + "/scripts/plot_run.py";
+    SpawnOptions opt;
+    opt.stdout_file = opt.stderr_file = dir_.path("plots.log");
+    const auto res = run_process({"/usr/bin/python3", script, dir_.path("frames.csv").parent_path().string()}, opt);
+    if (!res.ok()) {
+        // The plots are part of the run's outputs: without them the run failed.
+        std::string last;
+        std::ifstream log(*opt.stderr_file);
+        for (std::string l; std::getline(log, l);)
+            if (!l.empty()) last = l;
+        throw std::runtime_error(fmt::format("plot script {} failed ({}){}{}", script,
+                                             res.started ? res.describe() : res.error, last.empty() ? "" : ": ", last));
     }
-    std::ofstream f(dir_.path("summary.json"));
-    f << j.dump(2) << "\n";
-    if (!f) throw std::runtime_error("cannot write summary.json");
+    j["plots"] = "rendered: index.md, plots/*.png";
+    write_summary();
 }
 
 }  // namespace sehdr::app

@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 #include <system_error>
 #include <unistd.h>
+#include <utility>
 
 namespace fs = std::filesystem;
 
@@ -71,6 +72,33 @@ std::uint64_t hash_bytes(const unsigned char* p, std::size_t n, std::uint64_t se
     h *= 0xff51afd7ed558ccdull;
     h ^= h >> 33;
     return h;
+}
+
+// hash_bytes with two seeds in one pass over the bytes (two independent
+// multiply chains interleaved: a plane's key costs one pass, not two).
+std::pair<std::uint64_t, std::uint64_t> hash_bytes_2(const unsigned char* p, std::size_t n, std::uint64_t seed_a,
+                                                     std::uint64_t seed_b)
+{
+    std::uint64_t a = 1469598103934665603ull ^ seed_a, b = 1469598103934665603ull ^ seed_b;
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        std::uint64_t w;
+        std::memcpy(&w, p + i, 8);
+        a = (a ^ w) * 1099511628211ull;
+        a ^= a >> 29;
+        b = (b ^ w) * 1099511628211ull;
+        b ^= b >> 29;
+    }
+    for (; i < n; ++i) {
+        a = (a ^ p[i]) * 1099511628211ull;
+        b = (b ^ p[i]) * 1099511628211ull;
+    }
+    for (std::uint64_t* h : {&a, &b}) {
+        *h ^= *h >> 33;
+        *h *= 0xff51afd7ed558ccdull;
+        *h ^= *h >> 33;
+    }
+    return {a, b};
 }
 
 std::uint64_t hash_text(const std::string& s, std::uint64_t seed)
@@ -160,7 +188,8 @@ std::string key_plane(const cv::Mat& m)
     cv::Mat c = m.isContinuous() ? m : m.clone();
     const auto* p = c.data;
     const std::size_t n = c.total() * c.elemSize();
-    return fmt::format("{}x{}:{}:{:016x}{:016x}", c.rows, c.cols, c.type(), hash_bytes(p, n, 1), hash_bytes(p, n, 2));
+    const auto [h1, h2] = hash_bytes_2(p, n, 1, 2);  // = hash_bytes(p, n, 1), hash_bytes(p, n, 2)
+    return fmt::format("{}x{}:{}:{:016x}{:016x}", c.rows, c.cols, c.type(), h1, h2);
 }
 
 const StartupCache& startup_cache() { return *global(); }
