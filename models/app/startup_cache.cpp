@@ -57,21 +57,35 @@ std::string program_build_id()
 }
 
 // FNV-1a over 64-bit words with a final avalanche, seeded: two seeds, two hashes.
-std::uint64_t hash_bytes(const unsigned char* p, std::size_t n, std::uint64_t seed)
+constexpr std::uint64_t kFnvBasis = 1469598103934665603ull, kFnvPrime = 1099511628211ull;
+
+inline void word_step(std::uint64_t& h, std::uint64_t w)
 {
-    std::uint64_t h = 1469598103934665603ull ^ seed;
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-        std::uint64_t w;
-        std::memcpy(&w, p + i, 8);
-        h = (h ^ w) * 1099511628211ull;
-        h ^= h >> 29;
-    }
-    for (; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    h = (h ^ w) * kFnvPrime;
+    h ^= h >> 29;
+}
+
+inline void byte_step(std::uint64_t& h, unsigned char c) { h = (h ^ c) * kFnvPrime; }
+
+inline std::uint64_t avalanche(std::uint64_t h)
+{
     h ^= h >> 33;
     h *= 0xff51afd7ed558ccdull;
     h ^= h >> 33;
     return h;
+}
+
+std::uint64_t hash_bytes(const unsigned char* p, std::size_t n, std::uint64_t seed)
+{
+    std::uint64_t h = kFnvBasis ^ seed;
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        std::uint64_t w;
+        std::memcpy(&w, p + i, 8);
+        word_step(h, w);
+    }
+    for (; i < n; ++i) byte_step(h, p[i]);
+    return avalanche(h);
 }
 
 // hash_bytes with two seeds in one pass over the bytes (two independent
@@ -79,26 +93,19 @@ std::uint64_t hash_bytes(const unsigned char* p, std::size_t n, std::uint64_t se
 std::pair<std::uint64_t, std::uint64_t> hash_bytes_2(const unsigned char* p, std::size_t n, std::uint64_t seed_a,
                                                      std::uint64_t seed_b)
 {
-    std::uint64_t a = 1469598103934665603ull ^ seed_a, b = 1469598103934665603ull ^ seed_b;
+    std::uint64_t a = kFnvBasis ^ seed_a, b = kFnvBasis ^ seed_b;
     std::size_t i = 0;
     for (; i + 8 <= n; i += 8) {
         std::uint64_t w;
         std::memcpy(&w, p + i, 8);
-        a = (a ^ w) * 1099511628211ull;
-        a ^= a >> 29;
-        b = (b ^ w) * 1099511628211ull;
-        b ^= b >> 29;
+        word_step(a, w);
+        word_step(b, w);
     }
     for (; i < n; ++i) {
-        a = (a ^ p[i]) * 1099511628211ull;
-        b = (b ^ p[i]) * 1099511628211ull;
+        byte_step(a, p[i]);
+        byte_step(b, p[i]);
     }
-    for (std::uint64_t* h : {&a, &b}) {
-        *h ^= *h >> 33;
-        *h *= 0xff51afd7ed558ccdull;
-        *h ^= *h >> 33;
-    }
-    return {a, b};
+    return {avalanche(a), avalanche(b)};
 }
 
 std::uint64_t hash_text(const std::string& s, std::uint64_t seed)
