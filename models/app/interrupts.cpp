@@ -41,8 +41,16 @@ void watch(sigset_t set)
     while (sigwait(&set, &sig) != 0) {}
     std::lock_guard<std::recursive_mutex> lock(registry_mutex());
     for (pid_t c : children()) ::kill(c, SIGKILL);
-    std::error_code ec;
-    for (const auto& [id, p] : paths()) fs::remove_all(p, ec);
+    // Another thread may still be creating a file in a folder being removed
+    // (a path it got before the lock): remove until the folder is gone.  It
+    // cannot come back: folders are created under the lock (OutputDir::path).
+    for (const auto& [id, p] : paths()) {
+        std::error_code ec;
+        for (int attempt = 0; attempt < 100; ++attempt) {
+            fs::remove_all(p, ec);
+            if (!fs::exists(p, ec)) break;
+        }
+    }
     _exit(128 + sig);
 }
 

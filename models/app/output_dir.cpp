@@ -172,6 +172,9 @@ OutputDir::~OutputDir()
 fs::path OutputDir::path(const std::string& relative) const
 {
     fs::path p = staging_ / relative;
+    // Under the interrupt lock: once an interrupt has removed the staging
+    // folder (holding the lock until the process exits), nothing re-creates it.
+    InterruptGuard hold;
     fs::create_directories(p.parent_path());
     return p;
 }

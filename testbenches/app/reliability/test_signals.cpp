@@ -1,8 +1,11 @@
 // SIGINT, SIGTERM, SIGHUP: the staging folder is removed, --out untouched, exit 128 + signal.
+#include "app/interrupts.hpp"
+#include "app/output_dir.hpp"
 #include "reliability_support.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <thread>
@@ -75,4 +78,32 @@ TEST_CASE("SIGHUP during the simulation cleans up and exits 129", "[reliability]
 TEST_CASE("SIGINT during the plot step commits nothing and exits 130", "[reliability][signals]")
 {
     interrupt_run(SIGINT, "plot", true);
+}
+
+TEST_CASE("while an interrupt holds the cleanup lock, a writer cannot re-create the removed staging folder",
+          "[reliability][signals]")
+{
+    // The interrupt watcher removes the staging folder under the lock and
+    // exits without releasing it; a writer asking for a path meanwhile (one
+    // PNG per frame) must wait rather than create the folder again, or the
+    // process would exit leaving it behind.
+    const auto dir = fresh_dir("sig-lock");
+    sehdr::app::OutputDir out(dir / "out");
+    const fs::path staging = out.staging();
+    REQUIRE(fs::is_directory(staging));
+    std::atomic<bool> returned{false};
+    std::thread writer;
+    {
+        sehdr::app::InterruptGuard hold;  // as the watcher holds it
+        fs::remove_all(staging);
+        writer = std::thread([&] {
+            (void)out.path("frames/frame_0001.png");
+            returned = true;
+        });
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        CHECK_FALSE(returned.load());
+        CHECK_FALSE(fs::exists(staging));
+    }
+    writer.join();  // released: the writer goes on (in a real interrupt the process has exited)
+    CHECK(returned.load());
 }
