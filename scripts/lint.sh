@@ -59,7 +59,15 @@ status=0
 if [[ $mode == format || $mode == fix || $mode == all ]]; then
     fmt=$(pick clang-format clang-format-14) || { echo "lint.sh: clang-format not found (scripts/bootstrap.sh installs it)" >&2; exit 2; }
     if [[ ${#files[@]} -gt 0 ]]; then
-        list=("${files[@]}")
+        # C++ only: clang-format would rewrite Markdown, YAML or Python as if it were C++.
+        list=()
+        for f in "${files[@]}"; do
+            case "$f" in
+            *.cpp | *.hpp | *.h | *.cc) list+=("$f") ;;
+            *) echo "lint.sh: $f is not a C++ source; left as it is" >&2 ;;
+            esac
+        done
+        [[ ${#list[@]} -gt 0 ]] || exit 0
     else
         mapfile -t list < <(git ls-files '*.cpp' '*.hpp' '*.h')
     fi
