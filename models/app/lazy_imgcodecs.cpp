@@ -12,9 +12,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include <dlfcn.h>
+#include "app/lazy_library.hpp"
 
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,20 +25,14 @@ namespace {
 
 void* codecs()
 {
-    static void* handle = [] {
-        void* h = dlopen(SEHDR_IMGCODECS_LIB, RTLD_NOW | RTLD_LOCAL);
-        if (!h) throw std::runtime_error(std::string("cannot load OpenCV's image codecs: ") + dlerror());
-        return h;
-    }();
+    static void* const handle = sehdr::app::lazy::open_library(SEHDR_IMGCODECS_LIB, "image codecs");
     return handle;
 }
 
 template <class F>
 F* real(const char* mangled)
 {
-    void* p = dlsym(codecs(), mangled);  // searched in the library and its dependencies, never in this program
-    if (!p) throw std::runtime_error(std::string("OpenCV's image codecs lack ") + mangled);
-    return reinterpret_cast<F*>(p);
+    return sehdr::app::lazy::function<F>(codecs(), "image codecs", mangled);
 }
 
 }  // namespace

@@ -16,10 +16,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/photo.hpp>
 
-#include <dlfcn.h>
-
-#include <stdexcept>
-#include <string>
+#include "app/lazy_library.hpp"
 
 #ifndef SEHDR_IMGPROC_LIB
 #define SEHDR_IMGPROC_LIB "libopencv_imgproc.so"
@@ -30,31 +27,28 @@
 
 namespace {
 
-void* open_library(const char* soname, const char* what)
-{
-    void* h = dlopen(soname, RTLD_NOW | RTLD_LOCAL);
-    if (!h) throw std::runtime_error(std::string("cannot load OpenCV's ") + what + ": " + dlerror());
-    return h;
-}
-
 void* imgproc()
 {
-    static void* const handle = open_library(SEHDR_IMGPROC_LIB, "image processing");
+    static void* const handle = sehdr::app::lazy::open_library(SEHDR_IMGPROC_LIB, "image processing");
     return handle;
 }
 
 void* photo()
 {
-    static void* const handle = open_library(SEHDR_PHOTO_LIB, "photo module");
+    static void* const handle = sehdr::app::lazy::open_library(SEHDR_PHOTO_LIB, "photo module");
     return handle;
 }
 
 template <class F>
-F* real(void* library, const char* mangled)
+F* from_imgproc(const char* mangled)
 {
-    void* p = dlsym(library, mangled);  // searched in the library and its dependencies, never in this program
-    if (!p) throw std::runtime_error(std::string("OpenCV lacks ") + mangled);
-    return reinterpret_cast<F*>(p);
+    return sehdr::app::lazy::function<F>(imgproc(), "image processing", mangled);
+}
+
+template <class F>
+F* from_photo(const char* mangled)
+{
+    return sehdr::app::lazy::function<F>(photo(), "photo module", mangled);
 }
 
 }  // namespace
@@ -64,14 +58,14 @@ namespace cv {
 void cvtColor(InputArray src, OutputArray dst, int code, int dstCn)
 {
     using F = void(InputArray, OutputArray, int, int);
-    static F* const f = real<F>(imgproc(), "_ZN2cv8cvtColorERKNS_11_InputArrayERKNS_12_OutputArrayEii");
+    static F* const f = from_imgproc<F>("_ZN2cv8cvtColorERKNS_11_InputArrayERKNS_12_OutputArrayEii");
     f(src, dst, code, dstCn);
 }
 
 void resize(InputArray src, OutputArray dst, Size dsize, double fx, double fy, int interpolation)
 {
     using F = void(InputArray, OutputArray, Size, double, double, int);
-    static F* const f = real<F>(imgproc(), "_ZN2cv6resizeERKNS_11_InputArrayERKNS_12_OutputArrayENS_5Size_IiEEddi");
+    static F* const f = from_imgproc<F>("_ZN2cv6resizeERKNS_11_InputArrayERKNS_12_OutputArrayENS_5Size_IiEEddi");
     f(src, dst, dsize, fx, fy, interpolation);
 }
 
@@ -80,49 +74,49 @@ void sepFilter2D(InputArray src, OutputArray dst, int ddepth, InputArray kernelX
 {
     using F = void(InputArray, OutputArray, int, InputArray, InputArray, Point, double, int);
     static F* const f =
-        real<F>(imgproc(), "_ZN2cv11sepFilter2DERKNS_11_InputArrayERKNS_12_OutputArrayEiS2_S2_NS_6Point_IiEEdi");
+        from_imgproc<F>("_ZN2cv11sepFilter2DERKNS_11_InputArrayERKNS_12_OutputArrayEiS2_S2_NS_6Point_IiEEdi");
     f(src, dst, ddepth, kernelX, kernelY, anchor, delta, borderType);
 }
 
 Ptr<TonemapReinhard> createTonemapReinhard(float gamma, float intensity, float light_adapt, float color_adapt)
 {
     using F = Ptr<TonemapReinhard>(float, float, float, float);
-    static F* const f = real<F>(photo(), "_ZN2cv21createTonemapReinhardEffff");
+    static F* const f = from_photo<F>("_ZN2cv21createTonemapReinhardEffff");
     return f(gamma, intensity, light_adapt, color_adapt);
 }
 
 Ptr<TonemapDrago> createTonemapDrago(float gamma, float saturation, float bias)
 {
     using F = Ptr<TonemapDrago>(float, float, float);
-    static F* const f = real<F>(photo(), "_ZN2cv18createTonemapDragoEfff");
+    static F* const f = from_photo<F>("_ZN2cv18createTonemapDragoEfff");
     return f(gamma, saturation, bias);
 }
 
 Ptr<TonemapMantiuk> createTonemapMantiuk(float gamma, float scale, float saturation)
 {
     using F = Ptr<TonemapMantiuk>(float, float, float);
-    static F* const f = real<F>(photo(), "_ZN2cv20createTonemapMantiukEfff");
+    static F* const f = from_photo<F>("_ZN2cv20createTonemapMantiukEfff");
     return f(gamma, scale, saturation);
 }
 
 Ptr<MergeMertens> createMergeMertens(float contrast_weight, float saturation_weight, float exposure_weight)
 {
     using F = Ptr<MergeMertens>(float, float, float);
-    static F* const f = real<F>(photo(), "_ZN2cv18createMergeMertensEfff");
+    static F* const f = from_photo<F>("_ZN2cv18createMergeMertensEfff");
     return f(contrast_weight, saturation_weight, exposure_weight);
 }
 
 Ptr<MergeDebevec> createMergeDebevec()
 {
     using F = Ptr<MergeDebevec>();
-    static F* const f = real<F>(photo(), "_ZN2cv18createMergeDebevecEv");
+    static F* const f = from_photo<F>("_ZN2cv18createMergeDebevecEv");
     return f();
 }
 
 Ptr<CalibrateDebevec> createCalibrateDebevec(int samples, float lambda, bool random)
 {
     using F = Ptr<CalibrateDebevec>(int, float, bool);
-    static F* const f = real<F>(photo(), "_ZN2cv22createCalibrateDebevecEifb");
+    static F* const f = from_photo<F>("_ZN2cv22createCalibrateDebevecEifb");
     return f(samples, lambda, random);
 }
 
