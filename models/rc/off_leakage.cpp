@@ -607,33 +607,27 @@ void OffLeakageSolver::rail_substeps(const LeakagePlanes& P, const LeakageInputs
             for (int x = 0; x < W; ++x) sg[x] = g * ap[x];
             // With a uniform threshold a node is "near" a switching point, or
             // "in band", for every node of the row or none: far from both (the
-            // usual case, VL_a well below the threshold) only the ambiguous
-            // nodes count, once, and none is ambiguous after.
+            // usual case, VL_a well below the threshold) a row without
+            // ambiguous nodes has nothing to add, and after one pass none is
+            // ambiguous.
             bool any_amb = std::memchr(amb, 1, std::size_t(W)) != nullptr;
             for (const RailStep& st : steps) {
                 const OnTimeTerms k{g, st.win, th_u.fall_v, th_u.rise_v, 0.5 * hyst};
+                bool far = false;
                 if (!vthp) {
                     const double lo = fl - st.delta, hi = fl + st.delta;
                     const bool near =
                         (lo <= th_u.fall_v && th_u.fall_v <= hi) || (lo <= th_u.rise_v && th_u.rise_v <= hi);
                     const bool in_band = fl >= th_u.fall_v - st.delta && fl <= th_u.rise_v + st.delta;
-                    if (!near && !in_band) {
-                        if (!any_amb) continue;
-                        for (int x = 0; x < W; ++x) {
-                            const double q = qe[x];
-                            qe[x] = amb[x] ? q + g * st.win : q;
-                            amb[x] = 0;
-                        }
-                        any_amb = false;
-                        continue;
-                    }
+                    far = !near && !in_band;
+                    if (far && !any_amb) continue;
                 }
                 std::fill(dl, dl + W, st.delta);
                 if (vthp)
                     ontime_bound_row<true>(W, vthp, rail_row_.data(), rail_row_.data(), sg, dl, qe, amb, k);
                 else
                     ontime_bound_row<false>(W, vthp, rail_row_.data(), rail_row_.data(), sg, dl, qe, amb, k);
-                any_amb = true;
+                any_amb = !far;
             }
         }
     });
