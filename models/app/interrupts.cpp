@@ -1,5 +1,6 @@
 #include "app/interrupts.hpp"
 
+#include <atomic>
 #include <csignal>
 #include <map>
 #include <mutex>
@@ -34,11 +35,19 @@ std::set<pid_t>& children()
     return c;
 }
 int next_id = 1;
+std::atomic<std::atomic<bool>*> deferred_stop{nullptr};
+std::atomic<int> deferred_signal{0};
 
 void watch(sigset_t set)
 {
     int sig = 0;
-    while (sigwait(&set, &sig) != 0) {}
+    for (;;) {
+        while (sigwait(&set, &sig) != 0) {}
+        std::atomic<bool>* stop = deferred_stop.load();
+        if (stop == nullptr || deferred_signal.load() != 0) break;
+        deferred_signal.store(sig);
+        stop->store(true);  // the program stops on its own; a second signal ends it here
+    }
     std::lock_guard<std::recursive_mutex> lock(registry_mutex());
     for (pid_t c : children()) ::kill(c, SIGKILL);
     // Another thread may still be creating a file in a folder being removed
@@ -69,6 +78,10 @@ void install_interrupt_cleanup()
         std::thread(watch, set).detach();
     });
 }
+
+void defer_interrupts(std::atomic<bool>& stop) { deferred_stop.store(&stop); }
+
+int deferred_interrupt_signal() { return deferred_signal.load(); }
 
 int remove_on_interrupt(const fs::path& p)
 {

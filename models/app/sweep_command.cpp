@@ -162,7 +162,7 @@ int sweep(const SweepArgs& a)
         case SweepEngine::parallel: run_parallel(dir, todo, a.engine_opts); break;
         case SweepEngine::slurm:
             if (!run_slurm(dir, todo, a.engine_opts)) {
-                if (stop_requested().load()) return 130;
+                if (stop_requested().load()) return stopped_exit_code();
                 std::cerr << fmt::format("sehdr sweep: submitted; when the job has finished: sehdr sweep --gather {}\n",
                                          dir.string());
                 return 0;
@@ -176,7 +176,7 @@ int sweep(const SweepArgs& a)
         std::cerr << fmt::format("\nsehdr sweep: interrupted: {} of {} points finished and kept; run the same command "
                                  "again to resume\n",
                                  finished, spec.points.size());
-        return 130;
+        return stopped_exit_code();
     }
     return finish(dir, !a.no_plots, a.engine_opts.quiet);
 }
@@ -189,7 +189,7 @@ int run_sweep_command(const SweepArgs& a)
         if (!a.run_point_dir.empty()) {
             // One point, as every engine runs it.  A stop signal leaves it unfinished.
             install_stop_handlers();
-            return run_point(a.run_point_dir, &stop_requested(), a.threads) ? 0 : 130;
+            return run_point(a.run_point_dir, &stop_requested(), a.threads) ? 0 : stopped_exit_code();
         }
         if (!a.gather_dir.empty()) {
             const fs::path dir = fs::absolute(a.gather_dir);

@@ -1,6 +1,7 @@
 #include "app/sweep_engines.hpp"
 
 #include "app/fork_server.hpp"
+#include "app/interrupts.hpp"
 #include "app/subprocess.hpp"
 #include "app/sweep_point.hpp"
 
@@ -61,11 +62,20 @@ void write_id_list(const fs::path& file, const std::vector<std::string>& ids, st
 
 void install_stop_handlers()
 {
+    // The interrupt watcher takes the signals in a program run from main;
+    // the handler serves a caller without it.
+    defer_interrupts(stop_requested());
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
+}
+
+int stopped_exit_code()
+{
+    const int sig = deferred_interrupt_signal();
+    return 128 + (sig != 0 ? sig : SIGINT);
 }
 
 int threads_per_point(int jobs)

@@ -20,9 +20,13 @@ struct EngineOptions {
     bool fresh_processes = false;  // local: exec every point afresh instead of forking a pre-started sehdr
 };
 
-// Set by SIGINT/SIGTERM while a sweep runs (install_stop_handlers).
+// Set by the first SIGINT, SIGTERM or SIGHUP while a sweep runs
+// (install_stop_handlers): the sweep stops its points and keeps the finished
+// ones.  A second signal ends it at once (app/interrupts.hpp).
 std::atomic<bool>& stop_requested();
 void install_stop_handlers();
+// 128 + the signal that stopped the sweep (130 if none was recorded).
+int stopped_exit_code();
 
 // Kernel threads per point when `jobs` points run at once on this machine.
 int threads_per_point(int jobs);

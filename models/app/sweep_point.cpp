@@ -1,6 +1,7 @@
 #include "app/sweep_point.hpp"
 
 #include "app/fork_server.hpp"
+#include "app/interrupts.hpp"
 #include "app/subprocess.hpp"
 
 #include <fmt/format.h>
@@ -82,6 +83,13 @@ std::string last_message(const fs::path& stderr_file)
     return last;
 }
 
+bool ended_by_stop_signal(const SpawnResult& r)
+{
+    for (int sig : {SIGINT, SIGTERM, SIGHUP})
+        if (r.signal == sig || (r.signal == 0 && r.exit_code == 128 + sig)) return true;
+    return false;
+}
+
 }  // namespace
 
 bool run_point(const fs::path& point_dir_in, const std::atomic<bool>* cancel, int threads, ForkLauncher* launcher)
@@ -116,6 +124,9 @@ bool run_point(const fs::path& point_dir_in, const std::atomic<bool>* cancel, in
     std::error_code ec;
     fs::remove_all(out, ec);  // a previous, interrupted attempt
     fs::remove(point_dir / "status.json", ec);
+    // A point has its outputs only with its status: a second signal, which ends
+    // the sweep at once, removes them; the status is written under the lock.
+    OnInterruptRemove unfinished(out);
 
     SpawnOptions opt;
     opt.stdout_file = point_dir / "stdout.txt";
@@ -127,11 +138,13 @@ bool run_point(const fs::path& point_dir_in, const std::atomic<bool>* cancel, in
     opt.cancel = cancel;
     const SpawnResult r = launcher ? launcher->run(argv, opt) : run_process(argv, opt);
 
-    // Ctrl-C on a terminal reaches the child too: a child killed by SIGINT or
-    // SIGTERM while the sweep itself is being stopped is unfinished, not failed.
-    if (cancel && !r.cancelled && (r.signal == SIGINT || r.signal == SIGTERM))
+    // Ctrl-C on a terminal reaches the child too: a child ended by SIGINT,
+    // SIGTERM or SIGHUP (killed, or cleaned up and exited with 128 + the signal)
+    // while the sweep itself is being stopped is unfinished, not failed.
+    const bool ended_by_signal = ended_by_stop_signal(r);
+    if (cancel && !r.cancelled && ended_by_signal)
         for (int i = 0; i < 40 && !cancel->load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (r.cancelled || (cancel && cancel->load() && r.signal != 0)) {
+    if (r.cancelled || (cancel && cancel->load() && (r.signal != 0 || ended_by_signal))) {
         fs::remove_all(out, ec);
         return false;
     }
@@ -153,7 +166,11 @@ bool run_point(const fs::path& point_dir_in, const std::atomic<bool>* cancel, in
         error = "the run wrote no frames.csv";
     st["status"] = error.empty() ? "ok" : "failed";
     st["error"] = error;
-    write_file_atomic(point_dir / "status.json", st.dump(2) + "\n");
+    {
+        InterruptGuard hold;
+        write_file_atomic(point_dir / "status.json", st.dump(2) + "\n");
+        unfinished.forget();
+    }
     return true;
 }
 

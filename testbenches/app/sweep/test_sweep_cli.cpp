@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <thread>
@@ -145,11 +146,15 @@ TEST_CASE("time-out: a point that runs too long is a failed row - the others sti
     fs::remove_all(d);
 }
 
-TEST_CASE("Ctrl-C: SIGINT stops the workers keeps finished points and a rerun resumes to the same sweep.csv")
+namespace {
+
+const char* kEightPoints = "set: {run.frames: 3, array.width: 80, array.height: 60, tuner.policy: fixed}\n"
+                           "grid: {sequencer.t_adj: {from: 0, to: 0.007, step: 0.001}}\n";
+
+// Starts `sehdr sweep` on d/spec.yaml into d/out, its stderr in d/stderr.txt,
+// and returns once point 0001 has finished.
+pid_t start_sweep_and_wait_for_two_points(const fs::path& d)
 {
-    const auto d = scratch("sigint");
-    write_text(d / "spec.yaml", "set: {run.frames: 3, array.width: 80, array.height: 60, tuner.policy: fixed}\n"
-                                "grid: {sequencer.t_adj: {from: 0, to: 0.007, step: 0.001}}\n");
     std::vector<std::string> args = {
         SEHDR_BINARY, "sweep", "--spec",    (d / "spec.yaml").string(), "--out", (d / "out").string(),
         "--jobs",     "1",     "--no-plots"};
@@ -157,26 +162,54 @@ TEST_CASE("Ctrl-C: SIGINT stops the workers keeps finished points and a rerun re
     argv.reserve(args.size() + 1);
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    const std::string err = (d / "stderr.txt").string();
+    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     pid_t pid = -1;
-    REQUIRE(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) == 0);
+    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    REQUIRE(rc == 0);
     const auto t0 = std::chrono::steady_clock::now();
     while (!fs::exists(d / "out/points/0001/status.json") &&
            std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     REQUIRE(fs::exists(d / "out/points/0001/status.json"));
+    return pid;
+}
+
+// Finished points of the eight; every unfinished one has no outputs left.
+int finished_points_without_half_written_ones(const fs::path& d)
+{
+    int finished = 0;
+    for (int i = 0; i < 8; ++i) {
+        const bool done = fs::exists(d / "out/points" / fmt_id(i) / "status.json");
+        finished += done;
+        INFO("point " << fmt_id(i));
+        if (!done) CHECK_FALSE(fs::exists(d / "out/points" / fmt_id(i) / "out"));
+        if (done) CHECK(fs::exists(d / "out/points" / fmt_id(i) / "out/frames.csv"));
+    }
+    return finished;
+}
+
+}  // namespace
+
+TEST_CASE("Ctrl-C: SIGINT stops the workers keeps finished points and a rerun resumes to the same sweep.csv")
+{
+    const auto d = scratch("sigint");
+    write_text(d / "spec.yaml", kEightPoints);
+    const pid_t pid = start_sweep_and_wait_for_two_points(d);
     kill(pid, SIGINT);
     int st = 0;
     waitpid(pid, &st, 0);
     REQUIRE(WIFEXITED(st));
     CHECK(WEXITSTATUS(st) == 130);
-    int finished = 0;
-    for (int i = 0; i < 8; ++i) finished += fs::exists(d / "out/points" / fmt_id(i) / "status.json");
+    const int finished = finished_points_without_half_written_ones(d);
     CHECK(finished >= 2);
     CHECK(finished < 8);
-    // no half-written point: every unfinished point has no outputs left
-    for (int i = 0; i < 8; ++i)
-        if (!fs::exists(d / "out/points" / fmt_id(i) / "status.json"))
-            CHECK_FALSE(fs::exists(d / "out/points" / fmt_id(i) / "out"));
+    // the sweep stopped on its own: it says what it kept
+    CHECK_THAT(read_text(d / "stderr.txt"),
+               Catch::Contains("interrupted: " + std::to_string(finished) + " of 8 points finished and kept"));
     const auto rerun = run_cli("sweep --spec spec.yaml --out out --no-plots", d.string());
     INFO(rerun.output);
     CHECK(rerun.exit_code == 0);
@@ -187,6 +220,34 @@ TEST_CASE("Ctrl-C: SIGINT stops the workers keeps finished points and a rerun re
     // the same as an uninterrupted sweep
     REQUIRE(run_cli("sweep --spec spec.yaml --out straight --no-plots", d.string()).exit_code == 0);
     CHECK(read_csv_no_wall(d / "out/sweep.csv") == read_csv_no_wall(d / "straight/sweep.csv"));
+    fs::remove_all(d);
+}
+
+TEST_CASE("Ctrl-C twice: the second signal ends the sweep at once and leaves no point output without its status")
+{
+    const auto d = scratch("sigint2");
+    write_text(d / "spec.yaml", kEightPoints);
+    const pid_t pid = start_sweep_and_wait_for_two_points(d);
+    // Two different signals, so that the second is not merged into the first;
+    // the graceful stop takes at least one 20 ms poll, so the second is the one
+    // that ends the sweep (its exit code says which).
+    kill(pid, SIGINT);
+    kill(pid, SIGTERM);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    REQUIRE(WIFEXITED(st));
+    CHECK(WEXITSTATUS(st) == 143);
+    const int finished = finished_points_without_half_written_ones(d);
+    CHECK(finished >= 2);
+    CHECK(finished < 8);
+    // no point process is left running on its own
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    for (int i = 0; i < 8; ++i)
+        if (!fs::exists(d / "out/points" / fmt_id(i) / "status.json"))
+            CHECK_FALSE(fs::exists(d / "out/points" / fmt_id(i) / "out"));
+    const auto rerun = run_cli("sweep --spec spec.yaml --out out --no-plots", d.string());
+    INFO(rerun.output);
+    CHECK(rerun.exit_code == 0);
     fs::remove_all(d);
 }
 
