@@ -8,10 +8,12 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/file.h>
 #include <thread>
 #include <unistd.h>
 #include <vector>
@@ -77,11 +79,19 @@ class SlurmTestCluster {
 public:
     explicit SlurmTestCluster(std::filesystem::path state) : state_(std::move(state))
     {
+        // One throwaway cluster at a time on this machine (ctest -j runs the
+        // Slurm tests side by side otherwise); the lock goes with the process.
+        lock_fd_ = ::open("/tmp/sehdr-slurm-test-cluster.lock", O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+        if (lock_fd_ >= 0) ::flock(lock_fd_, LOCK_EX);
         const auto r = sh("'" + script() + "' start '" + state_.string() + "'");
         log_ = r.output;
         up_ = r.exit_code == 0;
     }
-    ~SlurmTestCluster() { sh("'" + script() + "' stop '" + state_.string() + "'"); }
+    ~SlurmTestCluster()
+    {
+        sh("'" + script() + "' stop '" + state_.string() + "'");
+        if (lock_fd_ >= 0) ::close(lock_fd_);
+    }
     SlurmTestCluster(const SlurmTestCluster&) = delete;
     SlurmTestCluster& operator=(const SlurmTestCluster&) = delete;
 
@@ -118,6 +128,7 @@ private:
     std::filesystem::path state_;
     std::string log_;
     bool up_ = false;
+    int lock_fd_ = -1;
 };
 
 }  // namespace sehdr::testing

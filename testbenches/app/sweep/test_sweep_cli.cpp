@@ -151,13 +151,14 @@ namespace {
 const char* kEightPoints = "set: {run.frames: 3, array.width: 80, array.height: 60, tuner.policy: fixed}\n"
                            "grid: {sequencer.t_adj: {from: 0, to: 0.007, step: 0.001}}\n";
 
-// Starts `sehdr sweep` on d/spec.yaml into d/out, its stderr in d/stderr.txt,
-// and returns once point 0001 has finished.
-pid_t start_sweep_and_wait_for_two_points(const fs::path& d)
+// Starts `sehdr sweep` on d/spec.yaml into d/out (one point at a time, then
+// `extra`), its stderr in d/stderr.txt, and returns once point 0001 has finished.
+pid_t start_sweep_and_wait_for_two_points(const fs::path& d, const std::vector<std::string>& extra = {})
 {
     std::vector<std::string> args = {
         SEHDR_BINARY, "sweep", "--spec",    (d / "spec.yaml").string(), "--out", (d / "out").string(),
         "--jobs",     "1",     "--no-plots"};
+    args.insert(args.end(), extra.begin(), extra.end());
     std::vector<char*> argv;
     argv.reserve(args.size() + 1);
     for (auto& a : args) argv.push_back(a.data());
@@ -370,5 +371,40 @@ TEST_CASE("Slurm engine on a throwaway single-node cluster (sbatch --array concu
         CHECK(g.exit_code == 3);
         CHECK(read_csv_no_wall(d / "sl/sweep.csv") == read_csv_no_wall(d / "local/sweep.csv"));
     }
+    fs::remove_all(d);
+}
+
+TEST_CASE("Slurm engine: Ctrl-C while waiting for the array (--wait) cancels it and keeps the finished points")
+{
+    if (geteuid() != 0) {
+        WARN("SKIPPED: the Slurm engine test starts munged, slurmctld and slurmd and needs root");
+        return;
+    }
+    const auto d = scratch("slurm-sigint");
+    // Points long enough that the array is still running when the signal comes.
+    write_text(d / "spec.yaml", "set: {run.frames: 30, array.width: 80, array.height: 60, tuner.policy: fixed}\n"
+                                "grid: {sequencer.t_adj: {from: 0, to: 0.007, step: 0.001}}\n");
+    {
+        SlurmTestCluster cluster(d / "cluster");
+        if (!cluster.up()) {
+            FAIL("the throwaway Slurm cluster did not start:\n" << cluster.log());
+        }
+        setenv("SLURM_CONF", cluster.conf().c_str(), 1);  // for the sweep started below
+        const pid_t pid = start_sweep_and_wait_for_two_points(d, {"--engine", "slurm", "--wait"});
+        kill(pid, SIGINT);
+        int st = 0;
+        waitpid(pid, &st, 0);
+        REQUIRE(WIFEXITED(st));
+        CHECK(WEXITSTATUS(st) == 130);
+        CHECK_THAT(read_text(d / "stderr.txt"), Catch::Contains("cancelled Slurm job"));
+        // An array left running would finish all eight points before the queue empties.
+        REQUIRE(cluster.wait_idle(std::chrono::seconds(120)));
+        const int finished = finished_points_without_half_written_ones(d);
+        CHECK(finished >= 2);
+        CHECK(finished < 8);
+    }
+    const auto rerun = run_cli("sweep --spec spec.yaml --out out --no-plots", d.string());
+    INFO(rerun.output);
+    CHECK(rerun.exit_code == 0);
     fs::remove_all(d);
 }
