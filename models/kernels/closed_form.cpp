@@ -51,6 +51,49 @@ Ramp ramp(double v0, double slew, const std::vector<std::pair<double, double>>& 
     return r;
 }
 
+// The separate phase of one interval for uniform thresholds and one gain
+// piece (the default probes' case): `ramp` of one piece written out per row so
+// that the compiler vectorises it.  The same operations in the same order, so
+// the same bits; the division is guarded instead of branched around.  Returns
+// the sum of the new Va in raster order.
+double one_piece_uniform(const ClosedFormInput& in, double k, double vsep, std::pair<double, double> piece,
+                         const Ramp& common, ClosedFormResult& r)
+{
+    const auto& e = in.e;
+    const auto [dt, g] = piece;
+    const double th = e.v_mid_v, floor = e.va_floor_v;
+    const bool on = vsep > th || (th <= floor);  // the same for every pixel
+    const bool limited = th > floor;
+    const double headroom = std::max(vsep - th, 0.0);
+    double sum = 0;
+    for (int y = 0; y < in.i_px_a.rows; ++y) {
+        const double* i_px = in.i_px_a[y];
+        double* tint = r.tint_s[y];
+        double* q = r.q_s[y];
+        double* va = r.va_v[y];
+        const int W = in.i_px_a.cols;
+        if (on) {
+            for (int x = 0; x < W; ++x) {
+                const double s = (i_px[x] * k) * g;
+                const double t_limited = std::min(dt, headroom / (s > 0 ? s : 1.0));
+                const double t_on = limited && s > 0 ? t_limited : dt;
+                tint[x] += common.on_s + (0.0 + t_on);
+                q[x] += common.q_s + (0.0 + g * t_on);
+                va[x] = std::max(vsep - s * dt, floor);
+            }
+        } else {
+            for (int x = 0; x < W; ++x) {
+                const double s = (i_px[x] * k) * g;
+                tint[x] += common.on_s + 0.0;
+                q[x] += common.q_s + 0.0;
+                va[x] = std::max(vsep - s * dt, floor);
+            }
+        }
+        for (int x = 0; x < W; ++x) sum += va[x];
+    }
+    return sum;
+}
+
 ClosedFormResult closed_form_nodes(const ClosedFormInput& in)
 {
     const auto& e = in.e;
@@ -101,16 +144,20 @@ ClosedFormResult closed_form_nodes(const ClosedFormInput& in)
         const bool uniform = in.vth_v.empty();
         const Ramp c_uniform = uniform ? ramp(vbar, mean_a, pc, e.v_mid_v, e.va_floor_v) : Ramp{};
         double sum = 0;
-        for (int y = 0; y < H; ++y)
-            for (int x = 0; x < W; ++x) {
-                const double th = vth(y, x);
-                const Ramp c = uniform ? c_uniform : ramp(vbar, mean_a, pc, th, e.va_floor_v);
-                const Ramp s = ramp(vsep, in.i_px_a(y, x) * k, ps, th, e.va_floor_v);
-                r.tint_s(y, x) += c.on_s + s.on_s;
-                r.q_s(y, x) += c.q_s + s.q_s;
-                r.va_v(y, x) = s.v_end;
-                sum += s.v_end;
-            }
+        if (uniform && ps.size() == 1) {
+            sum = one_piece_uniform(in, k, vsep, ps.front(), c_uniform, r);
+        } else {
+            for (int y = 0; y < H; ++y)
+                for (int x = 0; x < W; ++x) {
+                    const double th = vth(y, x);
+                    const Ramp c = uniform ? c_uniform : ramp(vbar, mean_a, pc, th, e.va_floor_v);
+                    const Ramp s = ramp(vsep, in.i_px_a(y, x) * k, ps, th, e.va_floor_v);
+                    r.tint_s(y, x) += c.on_s + s.on_s;
+                    r.q_s(y, x) += c.q_s + s.q_s;
+                    r.va_v(y, x) = s.v_end;
+                    sum += s.v_end;
+                }
+        }
         vbar = sum / n;
     }
     r.vpx_v = cv::Mat_<double>(H, W);

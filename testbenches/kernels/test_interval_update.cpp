@@ -295,3 +295,42 @@ TEST_CASE("fast path and generic loop agree on the same passes", "[kernels]")
     }
     CHECK(dead_passes > 5);  // the dead-frame shortcut was exercised too
 }
+
+TEST_CASE("closed form: the row loop for uniform thresholds equals the per-pixel loop bit for bit", "[kernels]")
+{
+    // A threshold plane equal to the uniform threshold forces the per-pixel
+    // loop without changing the physics.  Dark pixels (zero current), bright
+    // ones that reach the floor, intervals that start below the threshold
+    // (every buffer off) and a threshold at the floor are all exercised.
+    auto I = random_scene(37, 23, 6.0, 17);
+    for (int i = 0; i < int(I.total()); i += 29) I(i / I.cols, i % I.cols) = 0.0;
+    for (const double v_mid : {0.9, 0.0}) {
+        for (const double t_adj : {0.0, 5.6e-3, 0.8e-3}) {
+            ClosedFormInput in;
+            in.i_px_a = I * 1e3;  // bright enough for the mean to fall below the threshold
+            in.e.v_mid_v = v_mid;
+            in.t_adj_s = t_adj;
+            in.pulse_width_s = 5e-6;
+            const auto row = closed_form_frame(in);
+            in.vth_v = cv::Mat_<double>(I.rows, I.cols, v_mid);
+            const auto pixel = closed_form_frame(in);
+            INFO("v_mid " << v_mid << " t_adj " << t_adj);
+            CHECK(cv::norm(row.tint_s, pixel.tint_s, cv::NORM_INF) == 0.0);
+            CHECK(cv::norm(row.q_s, pixel.q_s, cv::NORM_INF) == 0.0);
+            CHECK(cv::norm(row.va_v, pixel.va_v, cv::NORM_INF) == 0.0);
+            CHECK(cv::norm(row.vpx_v, pixel.vpx_v, cv::NORM_INF) == 0.0);
+            CHECK(row.pulse_means_v == pixel.pulse_means_v);
+            // Not a vacuous comparison: a threshold at the floor never turns a
+            // buffer off; global adaptation gives every pixel the same time;
+            // local adaptation spreads the times.
+            double lo = 0, hi = 0;
+            cv::minMaxLoc(row.tint_s, &lo, &hi);
+            if (v_mid == 0.0)
+                CHECK(lo == in.t_max_s);
+            else if (t_adj == 0.0)
+                CHECK((hi == lo && hi < in.t_max_s));
+            else
+                CHECK(hi > 2 * lo);
+        }
+    }
+}
