@@ -21,13 +21,42 @@ inline double lattice(std::uint64_t seed, std::uint64_t layer, std::int64_t i, s
 }
 }  // namespace
 
+namespace {
+// The corners of the lattice cell a layer evaluated last, per thread.  Pixels
+// along a row mostly stay in one cell of the coarser octaves, so most calls
+// reuse the corners instead of hashing them again.  The corners are a pure
+// function of (seed, layer, cell), so the values are the same either way; a
+// slot shared by two layers only costs a recomputation.
+struct Cell {
+    std::uint64_t seed = 0, layer = 0;
+    std::int64_t ix = 0, iy = 0;
+    double v00 = 0, v10 = 0, v01 = 0, v11 = 0;
+    bool valid = false;
+};
+constexpr int kCellSlotBits = 9;
+thread_local Cell cells[1 << kCellSlotBits];
+
+const Cell& corners(std::uint64_t seed, std::uint64_t layer, std::int64_t ix, std::int64_t iy)
+{
+    Cell& c = cells[(layer * 0x9E3779B97F4A7C15ull) >> (64 - kCellSlotBits)];
+    if (!(c.valid && c.ix == ix && c.iy == iy && c.layer == layer && c.seed == seed)) {
+        c.v00 = lattice(seed, layer, ix, iy);
+        c.v10 = lattice(seed, layer, ix + 1, iy);
+        c.v01 = lattice(seed, layer, ix, iy + 1);
+        c.v11 = lattice(seed, layer, ix + 1, iy + 1);
+        c.seed = seed, c.layer = layer, c.ix = ix, c.iy = iy, c.valid = true;
+    }
+    return c;
+}
+}  // namespace
+
 double value_noise(std::uint64_t seed, std::uint64_t layer, double x, double y)
 {
     const double fx = std::floor(x), fy = std::floor(y);
     const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
     const double tx = quintic(x - fx), ty = quintic(y - fy);
-    const double v00 = lattice(seed, layer, ix, iy), v10 = lattice(seed, layer, ix + 1, iy);
-    const double v01 = lattice(seed, layer, ix, iy + 1), v11 = lattice(seed, layer, ix + 1, iy + 1);
+    const Cell& c = corners(seed, layer, ix, iy);
+    const double v00 = c.v00, v10 = c.v10, v01 = c.v01, v11 = c.v11;
     const double a = v00 + (v10 - v00) * tx;
     const double b = v01 + (v11 - v01) * tx;
     return a + (b - a) * ty;

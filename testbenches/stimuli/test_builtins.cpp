@@ -6,6 +6,7 @@
 
 #include "sc_test_support.hpp"
 #include "stimuli/builtin_scenes.hpp"
+#include "stimuli/noise.hpp"
 #include "stimuli/stimulus.hpp"
 #include "test_support.hpp"
 
@@ -118,4 +119,46 @@ TEST_CASE("span_db uses the positive entries and the quantile variant ignores ou
     for (int i = 0; i <= 1000; ++i) r(0, i) = 1.0 + i;  // 1 .. 1001
     r(0, 0) = 1e-9;                                     // one outlier
     CHECK(span_db_quantile(r, 0.01, 0.99) == Approx(20 * std::log10(991.0 / 11.0)).epsilon(1e-12));
+}
+
+TEST_CASE("value noise: reused cell corners give a fresh evaluation's bits in any order and across layers",
+          "[stimuli][noise]")
+{
+    // The noise keeps each layer's last cell corners; this evaluates it in a
+    // scattered order (cells and layers interleaved, slots shared, two seeds)
+    // against the formula written out with fresh lattice values.
+    auto fresh = [](std::uint64_t seed, std::uint64_t layer, double x, double y) {
+        auto lat = [&](std::int64_t i, std::int64_t j) { return 2.0 * noise::uniform(seed, layer, i, j) - 1.0; };
+        auto quintic = [](double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); };
+        const double fx = std::floor(x), fy = std::floor(y);
+        const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
+        const double tx = quintic(x - fx), ty = quintic(y - fy);
+        const double a = lat(ix, iy) + (lat(ix + 1, iy) - lat(ix, iy)) * tx;
+        const double b = lat(ix, iy + 1) + (lat(ix + 1, iy + 1) - lat(ix, iy + 1)) * tx;
+        return a + (b - a) * ty;
+    };
+    std::uint64_t state = 12345;
+    auto next = [&] { return state = noise::mix64(state); };
+    int mismatches = 0, reused = 0;
+    double last_x = 0, last_y = 0;
+    std::uint64_t seed = 1, layer = 0;
+    for (int k = 0; k < 20000; ++k) {
+        // Calls stay near the previous point of the same layer (mostly the same
+        // cell: reused corners), take the same point with the other seed or
+        // another layer (some share a slot), or jump anywhere.
+        const int mode = int(next() % 5);
+        const bool near = mode < 2;
+        if (mode == 2) seed = 3 - seed;
+        if (mode == 3) layer = next() % 2000;
+        if (mode == 4) seed = 1 + next() % 2, layer = next() % 2000;
+        const double x = near       ? last_x + 0.01 * noise::to_unit(next())
+                         : mode < 4 ? last_x
+                                    : 200.0 * noise::to_unit(next()) - 100.0;
+        const double y = mode < 4 ? last_y : 200.0 * noise::to_unit(next()) - 100.0;
+        reused += near;
+        mismatches += noise::value_noise(seed, layer, x, y) != fresh(seed, layer, x, y);
+        last_x = x, last_y = y;
+    }
+    CHECK(reused > 5000);  // the near calls
+    CHECK(mismatches == 0);
 }
