@@ -2,6 +2,8 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <set>
@@ -38,6 +40,22 @@ int next_id = 1;
 std::atomic<std::atomic<bool>*> deferred_stop{nullptr};
 std::atomic<int> deferred_signal{0};
 
+// Whether `pid` still runs: not gone and not a zombie.  The children include
+// grandchildren (a sweep's forked points), so this reads /proc, not waitpid.
+bool still_running(pid_t pid)
+{
+    char path[32];
+    std::snprintf(path, sizeof path, "/proc/%d/stat", int(pid));
+    std::FILE* f = std::fopen(path, "r");
+    if (!f) return false;
+    char buf[512];
+    const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+    std::fclose(f);
+    buf[n] = '\0';
+    const char* name_end = std::strrchr(buf, ')');  // the state follows the command name
+    return name_end && name_end[1] == ' ' && name_end[2] != 'Z' && name_end[2] != 'X';
+}
+
 void watch(sigset_t set)
 {
     int sig = 0;
@@ -50,6 +68,13 @@ void watch(sigset_t set)
     }
     std::lock_guard<std::recursive_mutex> lock(registry_mutex());
     for (pid_t c : children()) ::kill(c, SIGKILL);
+    // kill returns before the child stops: one in the middle of a rename into a
+    // registered path (a sweep point committing its out/) would complete it
+    // after the removal below.  Wait until each has stopped (bounded).
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    for (pid_t c : children())
+        while (still_running(c) && std::chrono::steady_clock::now() < deadline)
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
     // Another thread may still be creating a file in a folder being removed
     // (a path it got before the lock): remove until the folder is gone.  It
     // cannot come back: folders are created under the lock (OutputDir::path).

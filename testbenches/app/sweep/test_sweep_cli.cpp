@@ -179,6 +179,14 @@ pid_t start_sweep_and_wait_for_two_points(const fs::path& d, const std::vector<s
     return pid;
 }
 
+// The exit code of the sweep `pid` once it has ended (-1: a signal ended it).
+int exit_code_of(pid_t pid)
+{
+    int st = 0;
+    waitpid(pid, &st, 0);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
 // Finished points of the eight; every unfinished one has no outputs left.
 int finished_points_without_half_written_ones(const fs::path& d)
 {
@@ -201,10 +209,7 @@ TEST_CASE("Ctrl-C: SIGINT stops the workers keeps finished points and a rerun re
     write_text(d / "spec.yaml", kEightPoints);
     const pid_t pid = start_sweep_and_wait_for_two_points(d);
     kill(pid, SIGINT);
-    int st = 0;
-    waitpid(pid, &st, 0);
-    REQUIRE(WIFEXITED(st));
-    CHECK(WEXITSTATUS(st) == 130);
+    CHECK(exit_code_of(pid) == 130);
     const int finished = finished_points_without_half_written_ones(d);
     CHECK(finished >= 2);
     CHECK(finished < 8);
@@ -229,23 +234,21 @@ TEST_CASE("Ctrl-C twice: the second signal ends the sweep at once and leaves no 
     const auto d = scratch("sigint2");
     write_text(d / "spec.yaml", kEightPoints);
     const pid_t pid = start_sweep_and_wait_for_two_points(d);
-    // Two different signals, so that the second is not merged into the first;
-    // the graceful stop takes at least one 20 ms poll, so the second is the one
-    // that ends the sweep (its exit code says which).
+    // Two different signals, so that the second is not merged into the first,
+    // both pending while the sweep is stopped: it takes SIGINT (the lower
+    // number) first and SIGTERM at once after it, however loaded the machine
+    // (the exit code says which signal ended it).
+    kill(pid, SIGSTOP);
     kill(pid, SIGINT);
     kill(pid, SIGTERM);
-    int st = 0;
-    waitpid(pid, &st, 0);
-    REQUIRE(WIFEXITED(st));
-    CHECK(WEXITSTATUS(st) == 143);
+    kill(pid, SIGCONT);
+    CHECK(exit_code_of(pid) == 143);
     const int finished = finished_points_without_half_written_ones(d);
     CHECK(finished >= 2);
     CHECK(finished < 8);
-    // no point process is left running on its own
+    // no point process is left running on its own to write more
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    for (int i = 0; i < 8; ++i)
-        if (!fs::exists(d / "out/points" / fmt_id(i) / "status.json"))
-            CHECK_FALSE(fs::exists(d / "out/points" / fmt_id(i) / "out"));
+    CHECK(finished_points_without_half_written_ones(d) == finished);
     const auto rerun = run_cli("sweep --spec spec.yaml --out out --no-plots", d.string());
     INFO(rerun.output);
     CHECK(rerun.exit_code == 0);
@@ -316,10 +319,7 @@ TEST_CASE("crash: a point killed by a signal is a failed row naming the signal -
         }
         CHECK(point > 0);
         if (point > 0) kill(point, SIGSEGV);
-        int st = 0;
-        waitpid(sweep, &st, 0);
-        REQUIRE(WIFEXITED(st));
-        CHECK(WEXITSTATUS(st) == 3);
+        CHECK(exit_code_of(sweep) == 3);
         const auto rows = read_csv((d / "out" / "sweep.csv").string());
         REQUIRE(rows.size() == 3);
         CHECK(rows[0].at("status") == "ok");
@@ -392,10 +392,7 @@ TEST_CASE("Slurm engine: Ctrl-C while waiting for the array (--wait) cancels it 
         setenv("SLURM_CONF", cluster.conf().c_str(), 1);  // for the sweep started below
         const pid_t pid = start_sweep_and_wait_for_two_points(d, {"--engine", "slurm", "--wait"});
         kill(pid, SIGINT);
-        int st = 0;
-        waitpid(pid, &st, 0);
-        REQUIRE(WIFEXITED(st));
-        CHECK(WEXITSTATUS(st) == 130);
+        CHECK(exit_code_of(pid) == 130);
         CHECK_THAT(read_text(d / "stderr.txt"), Catch::Contains("cancelled Slurm job"));
         // An array left running would finish all eight points before the queue empties.
         REQUIRE(cluster.wait_idle(std::chrono::seconds(120)));
