@@ -19,9 +19,7 @@ inline double lattice(std::uint64_t seed, std::uint64_t layer, std::int64_t i, s
 {
     return 2.0 * uniform(seed, layer, i, j) - 1.0;
 }
-}  // namespace
 
-namespace {
 // The corners of the lattice cell a layer evaluated last, per thread.  Pixels
 // along a row mostly stay in one cell of the coarser octaves, so most calls
 // reuse the corners instead of hashing them again.  The corners are a pure

@@ -65,13 +65,13 @@ double one_piece_uniform(const ClosedFormInput& in, double k, double vsep, std::
     const bool on = vsep > th || (th <= floor);  // the same for every pixel
     const bool limited = th > floor;
     const double headroom = std::max(vsep - th, 0.0);
+    const int W = in.i_px_a.cols;
     double sum = 0;
     for (int y = 0; y < in.i_px_a.rows; ++y) {
         const double* i_px = in.i_px_a[y];
         double* tint = r.tint_s[y];
         double* q = r.q_s[y];
         double* va = r.va_v[y];
-        const int W = in.i_px_a.cols;
         if (on) {
             for (int x = 0; x < W; ++x) {
                 const double s = (i_px[x] * k) * g;
