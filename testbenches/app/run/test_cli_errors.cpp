@@ -208,4 +208,9 @@ TEST_CASE("CLI: a finite switches.r_off needs no probe warning: every stretch's 
     CHECK(ps.at("exact").get<int>() == j.at("gl_en_pulses").get<int>() + 1);  // every GL_EN-low stretch
     CHECK(ps.at("undone").get<int>() == 0);
     CHECK(ps.at("unannounced").get<int>() == 0);
+    // The bounds are reported with what they are and how to measure the actual error.
+    const auto& last = j.at("off_leakage").at("last_integration");
+    CHECK(last.at("substeps").get<int>() > 0);
+    CHECK(last.at("va_bound_v").get<double>() >= 0);
+    CHECK_THAT(last.at("note").get<std::string>(), Catch::Contains("switches.r_off_step"));
 }
