@@ -281,8 +281,8 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
         last["max_q_error_s"] = os->max_q_error_s;
         last["max_vpx_bound_v"] = vpx_bound;
         last["clipped_charge_c"] = os->clipped_charge_c;
-        // The bounds are certified but can be vacuous on HDR scenes (an ∞-norm accumulated over the
-        // frame): say so next to them, and how to measure the actual error.
+        // The bounds are certified but can be vacuous on HDR scenes (first order where nodes reach
+        // the rail): say so next to them, and how to measure the actual error.
         last["note"] = "va_bound_v, max_q_error_s and max_vpx_bound_v are certified worst-case bounds, "
                        "on HDR scenes often far above the actual error (they can exceed the pixel swing); "
                        "to measure the actual error, rerun with a smaller switches.r_off_step and compare "

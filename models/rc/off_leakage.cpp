@@ -171,41 +171,55 @@ SEHDR_WIDE void common_ramp_row(int W, const double* __restrict v0p, const doubl
 
 // Per-node error contributions of one row (sweep 4), branch-free so that it
 // vectorises: every rail case evaluated, then selected.  Into cb the
-// contribution to e(t1), into dl the on-time bound's δ_i.
+// contribution to e(t1), into dl the on-time bound's δ_i, into en the node's
+// new bound.  The start errors carried over the sub-step (the header's ê_i):
+// lin = e + h·(κ·e + inf) with inf = Σ_j G_ij (e_j − e_i)/C_i, over the whole
+// sub-step lin + tail, at its end e^{−κh}·lin + tail; a uniform start bound
+// (kUniformE) is carried over unchanged, exp(−hA) having row sums 1.
 struct BoundTerms {
-    double h, floor_v, e0, e_prov, third;
+    double h, floor_v, e_prov, third;
+    double kappa, decay, tail, e_uniform;
 };
 
+template <bool kUniformE>
 SEHDR_WIDE void bound_row(int W, const double* __restrict kp, const double* __restrict qns, const double* __restrict qq,
                           const double* __restrict v0p, const double* __restrict v1p, const double* __restrict sg,
-                          const double* __restrict rs, const double* __restrict d, double* __restrict cb,
-                          double* __restrict dl, const BoundTerms t)
+                          const double* __restrict rs, const double* __restrict d, const double* __restrict e,
+                          const double* __restrict inf, double* __restrict cb, double* __restrict dl,
+                          double* __restrict en, const BoundTerms t)
 {
-    const double h = t.h, fl = t.floor_v, e0 = t.e0, e_prov = t.e_prov, third = t.third;
+    const double h = t.h, fl = t.floor_v, e_prov = t.e_prov, third = t.third;
     for (int x = 0; x < W; ++x) {
+        double es = t.e_uniform, ee = t.e_uniform;
+        if constexpr (!kUniformE) {
+            const double lin = e[x] + h * (t.kappa * e[x] + inf[x]);
+            es = lin + t.tail;
+            ee = t.decay * lin + t.tail;
+        }
         const double kap = kp[x];
         const double loc2 = 2.0 * kap * h * qns[x];
         const double v0 = v0p[x], v1 = v1p[x];
         // Rail.  A node the model holds at the rail at t1 whose exact fall
         // rate stays positive (σ_i − R_i − 2κ_i·e_prov > 0) is at the rail at
         // t1 too once its exact unclipped continuation, within
-        // e0 + Q_i + loc2 + third of the model's lin = v0 − σ_i·h, is below it:
-        // |e_i(t1)| ≤ max(0, lin − VL_a + e0 + Q_i + loc2 + third).  Other
+        // ê_i + Q_i + loc2 + third of the model's lin = v0 − σ_i·h, is below it:
+        // |e_i(t1)| ≤ max(0, lin − VL_a + ê_i + Q_i + loc2 + third).  Other
         // nodes that may touch the rail: the projection is 1-Lipschitz, first
         // order in ∫|r_i|.  The rest: the signed Duhamel term.
         const double lin = v0 - sg[x] * h;
         const bool falls = sg[x] - rs[x] - 2.0 * kap * e_prov > 0.0;
         const double held = std::max(0.0, qq[x] + loc2 - (fl - lin));
-        const bool near_rail = !(std::min(v0, v1) - (e0 + qq[x] + loc2 + third) > fl);
+        const bool near_rail = !(std::min(v0, v1) - (es + qq[x] + loc2 + third) > fl);
         const double duhamel = h * std::abs(d[x]) + loc2;
         // The model stays above the rail: either the exact node does too
         // (signed Duhamel term) or it reached the rail and stays there
         // (|e_i(t1)| = v1 − VL_a).
-        const double may_reach = std::max(duhamel, v1 - fl - e0 - third);
+        const double may_reach = std::max(duhamel, v1 - fl - ee - third);
         const double may_leave = qq[x] + loc2;
         const bool at_rail = !(v1 > fl) & falls;
         cb[x] = at_rail ? held : near_rail ? (falls ? may_reach : may_leave) : duhamel;
-        dl[x] = e0 + (qq[x] + loc2) + third;
+        dl[x] = es + (qq[x] + loc2) + third;
+        en[x] = (ee + cb[x]) + third;
     }
 }
 
@@ -345,8 +359,21 @@ double OffLeakageSolver::g_down(int y, int x) const
     return net_.g_plane.down_s.empty() ? g_uniform_ : net_.g_plane.down_s(y, x);
 }
 
+void OffLeakageSolver::uniform_bound(bool weighted_mean)
+{
+    if (e_uniform_) return;
+    if (weighted_mean) {
+        // Σ C_i e_i / Σ C_i (cv::sum: one thread, the same value at any thread count).
+        if (net_.c_a_plane.empty())
+            e_bound_v_ = cv::sum(e_)[0] / double(e_.total());
+        else
+            e_bound_v_ = net_.c_a_plane.dot(e_) / cv::sum(net_.c_a_plane)[0];
+    }
+    e_uniform_ = true;  // else e_bound_v_ is the largest already
+}
+
 LeakageReport OffLeakageSolver::advance(const LeakagePlanes& P, const LeakageInputs& in,
-                                        const std::vector<LeakageStretch>& stretches)
+                                        const std::vector<LeakageStretch>& stretches, BoundStart start)
 {
     const int W = net_.width, H = net_.height;
     auto fits = [&](const cv::Mat& m) { return m.rows == H && m.cols == W; };
@@ -355,6 +382,7 @@ LeakageReport OffLeakageSolver::advance(const LeakagePlanes& P, const LeakageInp
     if (!fits(*P.va_v) || !fits(*P.on) || !fits(*P.q_s) || !fits(*in.slew_v_per_s) || (P.tint_s && !fits(*P.tint_s)) ||
         (P.q_error_s && !fits(*P.q_error_s)) || (in.vth_v && !fits(*in.vth_v)))
         throw std::invalid_argument("OffLeakageSolver::advance: plane size differs from the grid");
+    uniform_bound(start == BoundStart::weighted_mean);
     LeakageReport rep;
     for (auto& w : watched_steps_) w.clear();
     for (const LeakageStretch& st : stretches) {
@@ -369,7 +397,12 @@ LeakageReport OffLeakageSolver::advance(const LeakagePlanes& P, const LeakageInp
             return Sub{h, st.gain, std::clamp(st.window_s - off, 0.0, h), int(&st - stretches.data()), off};
         };
         for (int k = 0; k < n; ++k) {
-            if (coupled() && opt_.rail_shortcut && grid_at_rail(P, in, sub_at(k).gain)) {
+            // With the grid at the rail the per-node bound becomes uniform at its
+            // largest (the rail pass carries one value), with or without the shortcut.
+            const bool at_rail =
+                coupled() && (opt_.rail_shortcut || !e_uniform_) && grid_at_rail(P, in, sub_at(k).gain);
+            if (at_rail) uniform_bound(false);
+            if (at_rail && opt_.rail_shortcut) {
                 // A rail sub-step leaves Va, the buffers and the slews as they
                 // were: the grid stays at the rail to the end of the stretch.
                 rail_subs_.clear();
@@ -819,10 +852,16 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
         std::max(2.0 * kappa_ * r_max * ((std::expm1(kh) - kh) / (4.0 * kappa_ * kappa_) - 0.5 * h * h), 0.0);
     const double e_prov = e0 + h * r_max;  // ‖e(t)‖ within the sub-step
 
-    // 4. Per-node error contributions (rail cases) and the buffer on-time bound.
+    // 4. Per-node error contributions (rail cases), the buffer on-time bound,
+    // and the new per-node bound e_next_ = ê_i(end) + contribution + third.
     const bool qbound = P.q_error_s && !in.force_on;
     if (qbound && (ambiguous_.rows != H || ambiguous_.cols != W))
         ambiguous_ = cv::Mat_<std::uint8_t>(H, W, std::uint8_t(0));
+    e_next_.create(H, W);
+    const bool e_uniform = e_uniform_;
+    const double kh1 = kappa_ * h, decay = std::exp(-kh1);
+    const BoundTerms terms{h, fl, e_prov, third, kappa_, decay, std::max(0.0, -std::expm1(-kh1) - kh1 * decay) * e0,
+                           e0};
     auto bound = [&](auto has_vth, auto has_qbound) {
         constexpr bool kVth = decltype(has_vth)::value, kQbound = decltype(has_qbound)::value;
         for_blocks([&](int b, int r0, int r1) {
@@ -842,8 +881,16 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
                 const double* vthp = kVth ? (*in.vth_v)[y] : nullptr;
                 double* cb = qns + W;
                 double* dl = cb + W;
-                bound_row(W, kp, qns, qq, v0p, v1p, sg, rs, d, cb, dl, BoundTerms{h, fl, e0, e_prov, third});
+                double* en = e_next_[y];
+                if (e_uniform) {
+                    bound_row<true>(W, kp, qns, qq, v0p, v1p, sg, rs, d, nullptr, nullptr, cb, dl, en, terms);
+                } else {
+                    double* inf = dl + W;
+                    inflow_row(e_, y, inf);
+                    bound_row<false>(W, kp, qns, qq, v0p, v1p, sg, rs, d, e_[y], inf, cb, dl, en, terms);
+                }
                 const double lm = row_max(W, cb, pt.local_max);
+                pt.e_max = row_max(W, en, pt.e_max);
                 if constexpr (kQbound)
                     ontime_bound_row<kVth>(W, vthp, v0p, v1p, sg, dl, qe, amb,
                                            OnTimeTerms{g, win, th_u.fall_v, th_u.rise_v, 0.5 * hyst});
@@ -853,13 +900,20 @@ void OffLeakageSolver::substep(const LeakagePlanes& P, const LeakageInputs& in, 
         });
     };
     with_flag(in.vth_v != nullptr, [&](auto kv) { with_flag(qbound, [&](auto kq) { bound(kv, kq); }); });
-    double local_max = 0;
+    double local_max = 0, e_max = 0;
     for (const Part& pt : part) {
         rep.photo_charge_c += pt.photo;
         rep.clipped_charge_c += pt.clipped;
         local_max = std::max(local_max, pt.local_max);
+        e_max = std::max(e_max, pt.e_max);
     }
-    e_bound_v_ = e0 + local_max + third;
+    if (e_uniform && local_max == 0.0) {
+        e_bound_v_ = (e0 + 0.0) + third;  // every node's (ê_i + 0) + third: still uniform
+    } else {
+        std::swap(e_, e_next_);
+        e_uniform_ = false;
+        e_bound_v_ = e_max;
+    }
 }
 
 }  // namespace sehdr::rc

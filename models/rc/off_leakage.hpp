@@ -23,11 +23,18 @@
 // Σ_i C_i·d̄_i = 0 (antisymmetric fluxes), so Σ C·Va changes only by the
 // photocurrent and the charge lost at the rail, which is counted.
 //
-// Error bound (V, ∞-norm, computed every sub-step and reported): with the
-// model trajectory W and the exact one V, e = W − V obeys e' = −A·e + r with
-// A = C⁻¹K (zero row sums, ‖exp(−tA)‖∞ = 1, ‖A‖∞ ≤ 2κ, κ = max_i Σ_j G_ij/C_i)
+// Error bound (V, per node, computed every sub-step and reported as its
+// maximum): with the model trajectory W and the exact one V, e = W − V obeys
+// e' = −A·e + r with A = C⁻¹K (zero row sums, ‖A‖∞ ≤ 2κ, κ = max_i Σ_j G_ij/C_i)
 // and r_i(t) = Σ_j G_ij ((W_j(t) − W̄*_j) − (W_i(t) − W̄*_i))/C_i.  Per node
-//     e_i(t1) ≤ e(t0) + |∫r_i| + 2κ_i·h·Σ_{j∈N[i]} Q_j + third,
+//     e_i(t1) ≤ ê_i + |∫r_i| + 2κ_i·h·Σ_{j∈N[i]} Q_j + third,
+// ê_i ≥ (exp(−hA)|e(t0)|)_i the start errors carried over the sub-step:
+// exp(−hA) = e^{−κh}·exp(hM) with M = κI − A ≥ 0 (row sums κ), so with the
+// first two terms of exp(hM) and the rest (row sums r2 = 1 − e^{−κh}(1 + κh))
+// bounded by the largest start error,
+//     ê_i = e^{−κh}·(e_i + h·(κ·e_i + Σ_j G_ij (e_j − e_i)/C_i)) + r2·max_j e_j
+// (without the factor e^{−κh} for the whole sub-step, not only its end).
+// The errors thus spread as the network does, not at the worst node's size.
 // ∫r_i = h·Σ_j G_ij ((W̄_j − W̄*_j) − (W̄_i − W̄*_i))/C_i in closed form (second
 // order), Q_j = Σ_k G_jk (U_j + U_k)/C_j ≥ ∫|r_j| with U_k = ∫|W_k − W̄*_k| in
 // closed form, and a global third-order term in R = max sup|r|.  Near the rail
@@ -36,7 +43,7 @@
 // in both), a node the model keeps above it max(signed term, v1 − VL_a), and
 // a node whose exact trajectory might leave the rail the first-order Q_i.
 // Buffer on-time: within a sub-step the exact node lies within
-// δ_i = e(t0) + Q_i + 2κ_i·h·Σ Q_j + third of the model ramp, so the on-time can differ only while
+// δ_i = ê_i + Q_i + 2κ_i·h·Σ Q_j + third of the model ramp, so the on-time can differ only while
 // the ramp is within δ_i of a switching point: at most min(window, 2δ_i/|σ_i|)
 // per sub-step, and the whole window while the state is ambiguous (the node
 // stayed inside the hysteresis band widened by δ).  These per-node bounds are
@@ -48,7 +55,13 @@
 // A sub-step that starts with the whole grid at the rail (every Va bit for bit
 // VL_a, falling, buffer off) carries no current and leaves the grid there: the
 // rest of the stretch takes a one-pass shortcut with the same results bit for
-// bit (OffLeakageOptions::rail_shortcut).
+// bit (OffLeakageOptions::rail_shortcut).  The per-node bound is first made
+// uniform at its maximum there (the rail pass carries one value).
+//
+// Between two advance() calls the caller may have changed Va (a pulse): the
+// per-node bound then starts from its maximum, which any mixing of the nodes
+// keeps valid, or from its C-weighted mean when every node was set to one
+// common value since (an ideal pulse: the C-weighted mean; BoundStart).
 #pragma once
 
 #include "kernels/pixel_model.hpp"
@@ -103,7 +116,7 @@ struct LeakagePlanes {
 
 struct LeakageReport {
     int substeps = 0;
-    double va_bound_v = 0;        // ∞-norm bound of the Va error at the end (V)
+    double va_bound_v = 0;        // the largest per-node bound of the Va error at the end (V)
     double max_q_error_s = 0;     // largest per-node bound of the gain-weighted on-time error
     double clipped_charge_c = 0;  // charge lost at the rail (C, ≥ 0)
     double photo_charge_c = 0;    // charge removed by the photocurrents (C, ≥ 0)
@@ -125,6 +138,12 @@ struct WatchedStep {
     bool on1 = true;            // buffer at the end
 };
 
+// How advance() starts from the per-node Va bound of the previous call.
+enum class BoundStart {
+    max,            // Va may have been mixed in any way (a pulse through R_on): the largest bound, everywhere
+    weighted_mean,  // every node was set to one common value, the C-weighted mean of Va (an ideal pulse)
+};
+
 struct OffLeakageOptions {
     // Largest sub-step as a fraction of 1/κ (κ = max_i Σ_j G_ij/C_i: the
     // fastest node's leakage rate, 4/(R_off·C_a) for a uniform grid).
@@ -141,10 +160,15 @@ public:
     explicit OffLeakageSolver(OffLeakageNetwork net, OffLeakageOptions opt = {});
 
     // Advances the planes over consecutive stretches (GL_EN low throughout).
-    // The Va error bound carries over between calls until reset_bound().
+    // The Va error bound carries over between calls until reset_bound(), as
+    // `start` says.
     LeakageReport advance(const LeakagePlanes& planes, const LeakageInputs& in,
-                          const std::vector<LeakageStretch>& stretches);
-    void reset_bound() { e_bound_v_ = 0; }
+                          const std::vector<LeakageStretch>& stretches, BoundStart start = BoundStart::max);
+    void reset_bound()
+    {
+        e_bound_v_ = 0;
+        e_uniform_ = true;
+    }
     // Watched nodes ((x, y) on the grid, e.g. probes): every advance() records
     // each one's sub-steps, in order (watched_steps()[k] for nodes[k]).
     void set_watched(std::vector<cv::Point> nodes)
@@ -157,15 +181,24 @@ public:
     // ambiguity flags), to undo a speculative advance.
     struct Carry {
         double e_bound_v = 0;
+        bool e_uniform = true;
+        cv::Mat_<double> e_plane;  // when not uniform
         cv::Mat_<std::uint8_t> ambiguous;
     };
-    Carry carry() const { return {e_bound_v_, ambiguous_.clone()}; }
+    Carry carry() const
+    {
+        return {e_bound_v_, e_uniform_, e_uniform_ ? cv::Mat_<double>() : e_.clone(), ambiguous_.clone()};
+    }
     void restore(const Carry& c)
     {
         e_bound_v_ = c.e_bound_v;
+        e_uniform_ = c.e_uniform;
+        if (!e_uniform_) e_ = c.e_plane.clone();
         ambiguous_ = c.ambiguous.clone();
     }
-    double va_bound_v() const { return e_bound_v_; }
+    double va_bound_v() const { return e_bound_v_; }  // the largest per-node bound (V)
+    // Node (x, y)'s Va error bound (V).
+    double va_bound_at(int x, int y) const { return e_uniform_ ? e_bound_v_ : e_(y, x); }
 
     bool coupled() const { return kappa_ > 0; }
     double kappa_per_s() const { return kappa_; }  // κ (1/s)
@@ -191,6 +224,8 @@ private:
     void neighbour_sum_row(const double* up, const double* r, const double* dn, double* o) const;
     // Every node bit for bit at VL_a, falling (g·a_i > 0), buffer off.
     bool grid_at_rail(const LeakagePlanes& P, const LeakageInputs& in, double gain);
+    // The per-node bound made uniform: its maximum, or its C-weighted mean.
+    void uniform_bound(bool weighted_mean);
     // The rest of a stretch (subs) with the grid at the rail, in one pass.
     void rail_substeps(const LeakagePlanes& P, const LeakageInputs& in, const std::vector<Sub>& subs,
                        LeakageReport& rep);
@@ -204,12 +239,14 @@ private:
     double g_uniform_ = 0;  // 1/R_off (S)
     double kappa_ = 0;
     double h_max_s_ = std::numeric_limits<double>::infinity();
-    double e_bound_v_ = 0;
-    cv::Mat_<double> kappa_i_;  // Σ_j G_ij / C_i per node (1/s)
-    bool uniform_ = true;       // uniform G and C_a: the vectorised stencil
+    double e_bound_v_ = 0;         // the uniform bound, else the largest of e_ (V)
+    bool e_uniform_ = true;        // every node's bound is e_bound_v_ (e_ unused)
+    cv::Mat_<double> e_, e_next_;  // per-node Va error bound (V), and the next sub-step's
+    cv::Mat_<double> kappa_i_;     // Σ_j G_ij / C_i per node (1/s)
+    bool uniform_ = true;          // uniform G and C_a: the vectorised stencil
     cv::Mat_<double> v1_, d_, wstar_, wbar_, u_, iu_, q_, sig_, rsup_;
     struct Part {
-        double photo = 0, clipped = 0, r_max = 0, local_max = 0;
+        double photo = 0, clipped = 0, r_max = 0, local_max = 0, e_max = 0;
     };
     std::vector<Part> part_;             // per row block
     std::vector<double> halo_;           // per row block: W̄* of the rows above and below it, and a scratch row

@@ -262,12 +262,14 @@ kernels::PassResult photodiode_array::run_open_model(const std::vector<Segment>&
             ++passes_;
             r = kernels::run_pass(planes_, spec);
             last_was_pass = !sep;
+            if (!sep) common_before_open_ = segs[j - 1].kind == Segment::Kind::common;
         }
         if (sep) {
             const std::vector<Segment> run(segs.begin() + std::ptrdiff_t(i), segs.begin() + std::ptrdiff_t(j));
             open_model_->advance_open({planes_, slew, run, window_end_s_, params.vth_uniform_v,
                                        params.electrical.hysteresis_v, params.electrical.va_floor_v, force_on,
-                                       watch ? &watched_ : nullptr, watch ? &tracks_ : nullptr});
+                                       watch ? &watched_ : nullptr, watch ? &tracks_ : nullptr, common_before_open_});
+            common_before_open_ = false;
             last_was_pass = false;
         }
         first = false;
@@ -316,6 +318,7 @@ bool photodiode_array::advance_open_ahead(double t_end_s)
     undo_.act = act_;
     undo_.on_count = on_count_;
     undo_.passes = passes_;
+    undo_.common_before_open = common_before_open_;
     undo_.carry = open_model_->save_open();
     ahead_before_ = pending_;
     std::vector<Segment> segs;
@@ -336,6 +339,7 @@ void photodiode_array::undo_open_ahead()
     act_ = undo_.act;
     on_count_ = undo_.on_count;
     passes_ = undo_.passes;
+    common_before_open_ = undo_.common_before_open;
     if (undo_.carry) open_model_->restore_open(*undo_.carry);
     pending_.insert(pending_.begin(), ahead_before_.begin(), ahead_before_.end());
 }

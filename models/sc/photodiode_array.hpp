@@ -229,6 +229,9 @@ private:
     double ahead_end_s_ = 0;
     std::vector<kernels::Segment> ahead_segs_;    // the separate segments announced
     std::vector<kernels::Segment> ahead_before_;  // pending segments the ahead pass consumed
+    // The last segment run was `common` (every Va one node): the open model's
+    // error bound may restart from its weighted mean (switches::OpenStretch).
+    bool common_before_open_ = false;
     kernels::PassResult ahead_result_;
     std::vector<switches::OpenTrack> tracks_;
     struct AheadUndo {
@@ -236,6 +239,7 @@ private:
         cv::Mat_<std::uint8_t> on;
         PlaneActivity act;
         std::int64_t on_count = 0, passes = 0;
+        bool common_before_open = false;
         std::unique_ptr<switches::OpenCarry> carry;
     } undo_;
     OpenAheadCounts ahead_counts_;

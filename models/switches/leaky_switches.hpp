@@ -61,7 +61,8 @@ public:
         } else if (!open_->watched_steps().empty()) {
             open_->set_watched({});
         }
-        const rc::LeakageReport rep = open_->advance(lp, in, st);
+        const rc::LeakageReport rep =
+            open_->advance(lp, in, st, run.after_common ? rc::BoundStart::weighted_mean : rc::BoundStart::max);
         if (run.watch && run.tracks)
             for (std::size_t k = 0; k < run.watch->size(); ++k) {
                 auto& ramps = (*run.tracks)[k].ramps;

@@ -96,6 +96,10 @@ struct OpenStretch {
     // one OpenTrack per node, the exact trajectory the planes followed.
     const std::vector<cv::Point>* watch = nullptr;
     std::vector<OpenTrack>* tracks = nullptr;
+    // Since the previous stretch every Va was one common node (GL_EN high with
+    // ideal switches, or a reset): the nodes' errors were mixed into their
+    // C-weighted mean.  Otherwise (an RC pulse) they may have been mixed in any way.
+    bool after_common = false;
 };
 
 // What advance_open carries between calls (bounds, statistics), saved and
@@ -109,7 +113,7 @@ struct OpenCarry {
 struct OpenStats {
     double r_off_ohm = std::numeric_limits<double>::infinity();  // at the die temperature (Ω)
     int substeps = 0;                                            // solver sub-steps this frame
-    double va_bound_v = 0;                                       // ∞-norm bound of the Va error (V)
+    double va_bound_v = 0;                                       // largest per-node bound of the Va error (V)
     double max_q_error_s = 0;     // largest per-node bound of the gain-weighted on-time error (s)
     double clipped_charge_c = 0;  // charge lost at VL_a between pulses (C)
     cv::Mat_<double> q_error_s;   // per-node on-time error bound; |ΔVpx| ≤ I_px·q_error/C_px

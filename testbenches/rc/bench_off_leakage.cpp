@@ -39,7 +39,9 @@ void BM_off_leakage_frame(benchmark::State& st)
         for (int k = 1;; ++k) {
             const double t1 = std::min(k * t_adj, t_max);
             const double start = k == 1 ? 0.0 : t0 + pw;
-            rep = sol.advance({&va, &on, &q, nullptr, &qerr}, in, {{t1 - start, 1.0, t_max - start}});
+            // After the first stretch every node was set to the mean (the ideal pulse below).
+            rep = sol.advance({&va, &on, &q, nullptr, &qerr}, in, {{t1 - start, 1.0, t_max - start}},
+                              k == 1 ? BoundStart::max : BoundStart::weighted_mean);
             substeps += rep.substeps;
             if (t1 >= t_max) break;
             // Ideal pulse: every node takes the mean, buffers re-decide.

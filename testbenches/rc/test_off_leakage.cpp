@@ -190,6 +190,7 @@ TEST_CASE("Finite R_off agrees with a fine-step integration within the reported 
                 for (int x = 0; x < w; ++x) {
                     CAPTURE(x, y, s.q(y, x), ref.q(y, x), s.qerr(y, x));
                     CHECK(std::abs(s.q(y, x) - ref.q(y, x)) <= s.qerr(y, x) + 2e-6);
+                    CHECK(std::abs(s.va(y, x) - ref.va(y, x)) <= sol.va_bound_at(x, y) + 1e-6);  // per node
                 }
             // The leakage is not negligible here, so the test can fail: the
             // ideal (open-switch) answer lies far outside the bound.
@@ -296,7 +297,94 @@ TEST_CASE("Mismatched C_a and R_off agree with the fine-step integration within 
     const auto ref = fine_reference(s0, net.c_a_plane, g, kStretches, 0.0, 0.0, 2e-7);
     CHECK(max_abs_diff(s.va, ref.va) <= rep.va_bound_v + 1e-6);
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) CHECK(std::abs(s.q(y, x) - ref.q(y, x)) <= s.qerr(y, x) + 2e-6);
+        for (int x = 0; x < w; ++x) {
+            CHECK(std::abs(s.q(y, x) - ref.q(y, x)) <= s.qerr(y, x) + 2e-6);
+            CHECK(std::abs(s.va(y, x) - ref.va(y, x)) <= sol.va_bound_at(x, y) + 1e-6);
+        }
+}
+
+namespace {
+
+// Every node to the C-weighted mean and its buffer re-decided (an ideal pulse).
+void ideal_pulse(cv::Mat_<double>& va, cv::Mat_<std::uint8_t>& on, const cv::Mat_<double>& vth,
+                 const cv::Mat_<double>& c)
+{
+    const double mean = weighted_sum(va, c) / cv::sum(c)[0];
+    va.setTo(mean);
+    for (int y = 0; y < va.rows; ++y)
+        for (int x = 0; x < va.cols; ++x) on(y, x) = mean > vth(y, x) ? 1 : 0;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "The Va bound is per node: it spreads as the network does, and restarts from its weighted mean after an ideal pulse")
+{
+    // 24 x 5: an HDR pattern in the first 6 columns, a quiet uniform rest
+    // (one slew, one start: no current flows there until the HDR part's
+    // disturbance arrives at the network's own speed).
+    const int w = 24, h = 5;
+    const double r_off = 1e12;
+    auto scene = [&] {
+        Scene s = make_scene(w, h, 31);
+        for (int y = 0; y < h; ++y)
+            for (int x = 6; x < w; ++x) {
+                s.va(y, x) = 0.9;
+                s.slew(y, x) = 10.0;
+            }
+        return s;
+    };
+    const cv::Mat_<double> c(h, w, kC);
+    auto g = [&](int, int, int, int) { return 1.0 / r_off; };
+    const std::vector<LeakageStretch> first = {{5.6e-3, 1.0, 1.0}}, second = {{4.0e-3, 1.0, 1.0}};
+
+    Scene s = scene();
+    const Scene s0 = scene();
+    OffLeakageSolver sol({w, h, r_off, kC, {}, {}});
+    const LeakageInputs in{&s.slew, &s.vth, 0.75, 0.0, 0.0, false};
+    const LeakageReport rep1 = sol.advance(planes_of(s), in, first);
+    auto ref = fine_reference(s0, c, g, first, 0.0, 0.0, 2e-7);
+    // Local: the far end's bound is a small fraction of the largest (the
+    // ∞-norm accumulation gives every node the largest; what reaches the far
+    // end is the global tail r2·max of every sub-step).
+    REQUIRE(rep1.va_bound_v > 0);
+    CHECK(sol.va_bound_at(w - 1, 2) < 0.15 * rep1.va_bound_v);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) CHECK(std::abs(s.va(y, x) - ref.va(y, x)) <= sol.va_bound_at(x, y) + 1e-6);
+
+    // An ideal pulse on both, then the second stretch with each start rule.
+    ideal_pulse(s.va, s.on, s.vth, c);
+    Scene r1 = s0;
+    r1.va = ref.va.clone();
+    r1.on = ref.on.clone();
+    ideal_pulse(r1.va, r1.on, r1.vth, c);
+    const auto ref2 = fine_reference(r1, c, g, second, 0.0, 0.0, 2e-7);
+    const double far_end = sol.va_bound_at(w - 1, 2);
+    const OffLeakageSolver::Carry after_first = sol.carry();
+    double bound[2];
+    for (int k = 0; k < 2; ++k) {
+        const BoundStart start = k == 0 ? BoundStart::max : BoundStart::weighted_mean;
+        CAPTURE(k);
+        Scene t = s;
+        t.va = s.va.clone();
+        t.on = s.on.clone();
+        t.q = cv::Mat_<double>(h, w, 0.0);
+        t.qerr = cv::Mat_<double>(h, w, 0.0);
+        sol.restore(after_first);
+        const LeakageInputs ink{&t.slew, &t.vth, 0.75, 0.0, 0.0, false};
+        const LeakageReport rep2 = sol.advance(planes_of(t), ink, second, start);
+        bound[k] = rep2.va_bound_v;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                CHECK(std::abs(t.va(y, x) - ref2.va(y, x)) <= sol.va_bound_at(x, y) + 1e-6);
+                CHECK(std::abs(t.q(y, x) - ref2.q(y, x)) <= t.qerr(y, x) + 2e-6);
+            }
+    }
+    // Restarting from the mean of the bounds, not their largest, keeps the end bound lower.
+    CHECK(bound[1] < 0.75 * bound[0]);
+    WARN("largest Va bound " << rep1.va_bound_v << " V, at the far end " << far_end
+                             << " V; after the pulse, from the largest " << bound[0] << " V, from the mean " << bound[1]
+                             << " V");
 }
 
 TEST_CASE("Leakage doubles per doubling temperature: R_off(T)")
