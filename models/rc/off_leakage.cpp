@@ -249,6 +249,21 @@ SEHDR_WIDE double row_max(int W, const double* __restrict v, double m0)
     return r;
 }
 
+// Σ_x c[x]·v[x] (c null: Σ_x v[x]) in eight lanes added in a fixed order, so
+// that it vectorises and gives the same value on every instruction set.
+SEHDR_WIDE double row_dot(int W, const double* __restrict c, const double* __restrict v)
+{
+    constexpr int kLanes = 8;
+    double s[kLanes] = {};
+    int x = 0;
+    for (; x + kLanes <= W; x += kLanes)
+        for (int l = 0; l < kLanes; ++l) s[l] += (c ? c[x + l] : 1.0) * v[x + l];
+    for (int l = 0; x < W; ++x, ++l) s[l] += (c ? c[x] : 1.0) * v[x];
+    double r = 0;
+    for (const double l : s) r += l;
+    return r;
+}
+
 // Sweep 3's sups and integrals of one row: rs += 2κ_i·u_i, qq += 2κ_i·U_i;
 // returns max(m0, rs) (row_max).
 SEHDR_WIDE double residual_row(int W, const double* __restrict kp, const double* __restrict up,
@@ -363,11 +378,15 @@ void OffLeakageSolver::uniform_bound(bool weighted_mean)
 {
     if (e_uniform_) return;
     if (weighted_mean) {
-        // Σ C_i e_i / Σ C_i (cv::sum: one thread, the same value at any thread count).
-        if (net_.c_a_plane.empty())
-            e_bound_v_ = cv::sum(e_)[0] / double(e_.total());
-        else
-            e_bound_v_ = net_.c_a_plane.dot(e_) / cv::sum(net_.c_a_plane)[0];
+        // Σ C_i e_i / Σ C_i, rows in order (the same value at any thread count).
+        const bool uniform_c = net_.c_a_plane.empty();
+        double ce = 0, c = 0;
+        for (int y = 0; y < net_.height; ++y) {
+            const double* cp = uniform_c ? nullptr : net_.c_a_plane[y];
+            ce += row_dot(net_.width, cp, e_[y]);
+            c += uniform_c ? double(net_.width) : row_dot(net_.width, nullptr, cp);
+        }
+        e_bound_v_ = ce / c;
     }
     e_uniform_ = true;  // else e_bound_v_ is the largest already
 }

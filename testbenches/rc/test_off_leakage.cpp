@@ -334,57 +334,60 @@ TEST_CASE(
             }
         return s;
     };
-    const cv::Mat_<double> c(h, w, kC);
-    auto g = [&](int, int, int, int) { return 1.0 / r_off; };
     const std::vector<LeakageStretch> first = {{5.6e-3, 1.0, 1.0}}, second = {{4.0e-3, 1.0, 1.0}};
-
-    Scene s = scene();
-    const Scene s0 = scene();
-    OffLeakageSolver sol({w, h, r_off, kC, {}, {}});
-    const LeakageInputs in{&s.slew, &s.vth, 0.75, 0.0, 0.0, false};
-    const LeakageReport rep1 = sol.advance(planes_of(s), in, first);
-    auto ref = fine_reference(s0, c, g, first, 0.0, 0.0, 2e-7);
-    // Local: the far end's bound is a small fraction of the largest (the
-    // ∞-norm accumulation gives every node the largest; what reaches the far
-    // end is the global tail r2·max of every sub-step).
-    REQUIRE(rep1.va_bound_v > 0);
-    CHECK(sol.va_bound_at(w - 1, 2) < 0.15 * rep1.va_bound_v);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) CHECK(std::abs(s.va(y, x) - ref.va(y, x)) <= sol.va_bound_at(x, y) + 1e-6);
-
-    // An ideal pulse on both, then the second stretch with each start rule.
-    ideal_pulse(s.va, s.on, s.vth, c);
-    Scene r1 = s0;
-    r1.va = ref.va.clone();
-    r1.on = ref.on.clone();
-    ideal_pulse(r1.va, r1.on, r1.vth, c);
-    const auto ref2 = fine_reference(r1, c, g, second, 0.0, 0.0, 2e-7);
-    const double far_end = sol.va_bound_at(w - 1, 2);
-    const OffLeakageSolver::Carry after_first = sol.carry();
-    double bound[2];
-    for (int k = 0; k < 2; ++k) {
-        const BoundStart start = k == 0 ? BoundStart::max : BoundStart::weighted_mean;
-        CAPTURE(k);
-        Scene t = s;
-        t.va = s.va.clone();
-        t.on = s.on.clone();
-        t.q = cv::Mat_<double>(h, w, 0.0);
-        t.qerr = cv::Mat_<double>(h, w, 0.0);
-        sol.restore(after_first);
-        const LeakageInputs ink{&t.slew, &t.vth, 0.75, 0.0, 0.0, false};
-        const LeakageReport rep2 = sol.advance(planes_of(t), ink, second, start);
-        bound[k] = rep2.va_bound_v;
+    for (const bool mismatched : {false, true}) {
+        CAPTURE(mismatched);
+        // Mismatched C_a: the pulse's mean, and the bound's restart, are C-weighted.
+        const cv::Mat_<double> c = mismatched ? make_c_a_plane(w, h, kC, 0.2, 41) : cv::Mat_<double>(h, w, kC);
+        auto g = [&](int, int, int, int) { return 1.0 / r_off; };
+        Scene s = scene();
+        const Scene s0 = scene();
+        OffLeakageSolver sol({w, h, r_off, kC, mismatched ? c : cv::Mat_<double>(), {}});
+        const LeakageInputs in{&s.slew, &s.vth, 0.75, 0.0, 0.0, false};
+        const LeakageReport rep1 = sol.advance(planes_of(s), in, first);
+        auto ref = fine_reference(s0, c, g, first, 0.0, 0.0, 2e-7);
+        // Local: the far end's bound is a small fraction of the largest (the
+        // ∞-norm accumulation gives every node the largest; what reaches the far
+        // end is the global tail r2·max of every sub-step).
+        REQUIRE(rep1.va_bound_v > 0);
+        CHECK(sol.va_bound_at(w - 1, 2) < 0.15 * rep1.va_bound_v);
         for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                CHECK(std::abs(t.va(y, x) - ref2.va(y, x)) <= sol.va_bound_at(x, y) + 1e-6);
-                CHECK(std::abs(t.q(y, x) - ref2.q(y, x)) <= t.qerr(y, x) + 2e-6);
-            }
+            for (int x = 0; x < w; ++x) CHECK(std::abs(s.va(y, x) - ref.va(y, x)) <= sol.va_bound_at(x, y) + 1e-6);
+
+        // An ideal pulse on both, then the second stretch with each start rule.
+        ideal_pulse(s.va, s.on, s.vth, c);
+        Scene r1 = s0;
+        r1.va = ref.va.clone();
+        r1.on = ref.on.clone();
+        ideal_pulse(r1.va, r1.on, r1.vth, c);
+        const auto ref2 = fine_reference(r1, c, g, second, 0.0, 0.0, 2e-7);
+        const double far_end = sol.va_bound_at(w - 1, 2);
+        const OffLeakageSolver::Carry after_first = sol.carry();
+        double bound[2];
+        for (int k = 0; k < 2; ++k) {
+            const BoundStart start = k == 0 ? BoundStart::max : BoundStart::weighted_mean;
+            CAPTURE(k);
+            Scene t = s;
+            t.va = s.va.clone();
+            t.on = s.on.clone();
+            t.q = cv::Mat_<double>(h, w, 0.0);
+            t.qerr = cv::Mat_<double>(h, w, 0.0);
+            sol.restore(after_first);
+            const LeakageInputs ink{&t.slew, &t.vth, 0.75, 0.0, 0.0, false};
+            const LeakageReport rep2 = sol.advance(planes_of(t), ink, second, start);
+            bound[k] = rep2.va_bound_v;
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x) {
+                    CHECK(std::abs(t.va(y, x) - ref2.va(y, x)) <= sol.va_bound_at(x, y) + 1e-6);
+                    CHECK(std::abs(t.q(y, x) - ref2.q(y, x)) <= t.qerr(y, x) + 2e-6);
+                }
+        }
+        // Restarting from the mean of the bounds, not their largest, keeps the end bound lower.
+        CHECK(bound[1] < 0.75 * bound[0]);
+        WARN("mismatched " << mismatched << ": largest Va bound " << rep1.va_bound_v << " V, at the far end " << far_end
+                           << " V; after the pulse, from the largest " << bound[0] << " V, from the mean " << bound[1]
+                           << " V");
     }
-    // Restarting from the mean of the bounds, not their largest, keeps the end bound lower.
-    CHECK(bound[1] < 0.75 * bound[0]);
-    WARN("largest Va bound " << rep1.va_bound_v << " V, at the far end " << far_end
-                             << " V; after the pulse, from the largest " << bound[0] << " V, from the mean " << bound[1]
-                             << " V");
 }
 
 TEST_CASE("Leakage doubles per doubling temperature: R_off(T)")
