@@ -2,6 +2,7 @@
 
 #include "app/sehdr_system.hpp"
 #include "config/param_registry.hpp"
+#include "switches/switch_model.hpp"
 
 #include <random>
 
@@ -37,8 +38,10 @@ SystemRun run_system(const app::FullConfig& cfg, const cv::Mat_<double>& plane, 
         top.trace(tf);
     }
     top.chip.on_analog_frame = [&](const sc::AnalogFrame& a) {
+        const switches::OpenStats* os = top.chip.switches.model().open_stats();
         out.frames.push_back({a.vpx_v.clone(), a.planes.q_s.clone(),
-                              a.planes.tint_s.empty() ? a.planes.q_s.clone() : a.planes.tint_s.clone()});
+                              a.planes.tint_s.empty() ? a.planes.q_s.clone() : a.planes.tint_s.clone(),
+                              os ? os->va_bound_v : -1.0});
     };
     top.host.on_frame = [&](const sc::TunedFrame& t, const cv::Mat&) {
         out.tuned.push_back(t);

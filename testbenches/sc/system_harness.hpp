@@ -35,6 +35,7 @@ app::FullConfig test_config(int w, int h);
 
 struct FrameAnalog {
     cv::Mat_<double> vpx_v, q_s, tint_s;
+    double open_va_bound_v = -1;  // the open-switch model's Va bound of the frame (V); -1: none
 };
 
 struct SystemRun {

@@ -54,7 +54,8 @@ app::FullConfig leak_config(int w, int h, double r_off, int k = 1)
 
 struct Direct {
     cv::Mat_<double> vpx, q_px, qerr_node;
-    double va_bound_v = 0;
+    double va_bound_v = 0;      // at the end of the frame (V)
+    double va_bound_max_v = 0;  // the largest at any stretch's end (V): the per-node bound can fall after a pulse
 };
 
 // What a composition records of a few nodes (paper pixel: node = pixel): buffer
@@ -72,7 +73,7 @@ struct NodeTrace {
 // them, either the leakage solver (`fine_dt_s` = 0) or an independent
 // fine-step midpoint integration of C dV/dt = G ΔV - C g a with the rail.
 Direct frame_from_kernels(const app::FullConfig& cfg, const cv::Mat_<double>& I, double r_off, double fine_dt_s = 0,
-                          NodeTrace* tr = nullptr)
+                          NodeTrace* tr = nullptr, rc::BoundStart after_pulse = rc::BoundStart::weighted_mean)
 {
     if (tr) {
         tr->events.assign(tr->nodes.size(), {});
@@ -153,13 +154,16 @@ Direct frame_from_kernels(const app::FullConfig& cfg, const cv::Mat_<double>& I,
             nv.copyTo(va);
         }
     };
-    double t = 0;
+    double t = 0, va_bound_max_v = 0;
     for (int k = 1;; ++k) {
         const double t1 = std::min(k * t_adj, t_max);
         if (fine_dt_s > 0)
             fine(t, t1);
-        else
-            sol.advance({&va, &on, &q, nullptr, &qerr}, in, {{t1 - t, 1.0, window - t}});
+        else {
+            sol.advance({&va, &on, &q, nullptr, &qerr}, in, {{t1 - t, 1.0, window - t}},
+                        k == 1 ? rc::BoundStart::max : after_pulse);
+            va_bound_max_v = std::max(va_bound_max_v, sol.va_bound_v());
+        }
         if (t1 >= t_max) break;
         if (tr)
             for (std::size_t w = 0; w < tr->nodes.size(); ++w)
@@ -188,6 +192,7 @@ Direct frame_from_kernels(const app::FullConfig& cfg, const cv::Mat_<double>& I,
     }
     Direct d;
     d.va_bound_v = sol.va_bound_v();
+    d.va_bound_max_v = va_bound_max_v;
     d.q_px = arch->to_pixels(q).clone();
     d.qerr_node = qerr;
     kernels::compute_vpx(I, d.q_px, p.v_reset_v, p.c_px_f, p.vpx_floor_v, cfg.core.buffers.delay_s, d.vpx);
@@ -209,6 +214,13 @@ void check_against_kernels(int w, int h, int k, double r_off, const std::string&
     CHECK(d <= 1e-9);  // only the mean's summation order differs
     // The analog planes (what the dumps write): q of each pixel's node.
     CHECK(cv::norm(run.frames[0].q_s, direct.q_px, cv::NORM_INF) <= 1e-12);
+    // The Va bound too: after each ideal pulse the array lets the solver restart
+    // it from the nodes' weighted mean (OpenStretch::after_common), not their largest.
+    const double from_max = frame_from_kernels(cfg, I, r_off, 0, nullptr, rc::BoundStart::max).va_bound_v;
+    std::cout << "k = " << k << ": Va bound " << run.frames[0].open_va_bound_v * 1e3 << " mV (composition "
+              << direct.va_bound_v * 1e3 << " mV; restarting from the largest " << from_max * 1e3 << " mV)\n";
+    CHECK(run.frames[0].open_va_bound_v == Approx(direct.va_bound_v).epsilon(1e-6));
+    CHECK(from_max > 1.1 * direct.va_bound_v);
     // The effect is real: far from the ideal closed form.
     const auto ideal = closed_form_for(cfg, I, cfg.core.sequencer.t_adj_s).vpx_v;
     const double dev = cv::norm(vpx, ideal, cv::NORM_INF);
@@ -378,10 +390,11 @@ TEST_CASE("off-leakage probes: buffer edges and Va between pulses on the solver'
             const double vf = a.second + (b.second - a.second) * (t - a.first) / (b.first - a.first);
             const double d = std::abs(std::strtod(c.value.c_str(), nullptr) - vf);
             worst_dva = std::max(worst_dva, d);
-            CHECK(d <= direct.va_bound_v + 2e-6);
+            CHECK(d <= direct.va_bound_max_v + 2e-6);
         }
     }
     std::cout << between << " buffer edges between pulses; max |dVa| of the VCD against the fine step "
-              << worst_dva * 1e3 << " mV (the solver's bound " << direct.va_bound_v * 1e3 << " mV)\n";
+              << worst_dva * 1e3 << " mV (the solver's largest bound in the frame " << direct.va_bound_max_v * 1e3
+              << " mV)\n";
     CHECK(between >= 20);
 }

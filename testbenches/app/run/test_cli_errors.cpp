@@ -211,6 +211,5 @@ TEST_CASE("CLI: a finite switches.r_off needs no probe warning: every stretch's 
     // The bounds are reported with what they are and how to measure the actual error.
     const auto& last = j.at("off_leakage").at("last_integration");
     CHECK(last.at("substeps").get<int>() > 0);
-    CHECK(last.at("va_bound_v").get<double>() >= 0);
     CHECK_THAT(last.at("note").get<std::string>(), Catch::Contains("switches.r_off_step"));
 }
