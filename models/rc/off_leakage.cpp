@@ -346,6 +346,17 @@ OffLeakageSolver::OffLeakageSolver(OffLeakageNetwork net, OffLeakageOptions opt)
     if (gp && (net_.g_plane.right_s.rows != H || net_.g_plane.right_s.cols != W - 1 ||
                net_.g_plane.down_s.rows != H - 1 || net_.g_plane.down_s.cols != W))
         throw std::invalid_argument("OffLeakageSolver: conductance planes do not fit the grid");
+    // Own the planes: they are read on every sub-step, and a caller's later
+    // write to its cv::Mat (a shallow copy) must not reach the solver.
+    net_.c_a_plane = net_.c_a_plane.clone();
+    net_.g_plane = {net_.g_plane.right_s.clone(), net_.g_plane.down_s.clone()};
+    for (const double c : net_.c_a_plane)
+        if (!(c > 0.0) || !std::isfinite(c))
+            throw std::invalid_argument("OffLeakageSolver: every C_a of the plane must be finite and > 0 F");
+    for (const cv::Mat_<double>* m : {&net_.g_plane.right_s, &net_.g_plane.down_s})
+        for (const double g : *m)
+            if (!(g >= 0.0) || !std::isfinite(g))
+                throw std::invalid_argument("OffLeakageSolver: every switch conductance must be finite and >= 0 S");
     g_uniform_ = std::isinf(net_.r_off_ohm) ? 0.0 : 1.0 / net_.r_off_ohm;
     uniform_ = !gp && net_.c_a_plane.empty();
     kappa_i_.create(H, W);

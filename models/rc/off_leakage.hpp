@@ -158,6 +158,13 @@ struct OffLeakageOptions {
 class OffLeakageSolver {
 public:
     explicit OffLeakageSolver(OffLeakageNetwork net, OffLeakageOptions opt = {});
+    // Not copyable: a copy would share its cv::Mat bound and workspace
+    // planes with the original (cv::Mat copies are shallow).  Carry is the
+    // deep copy of what outlives a call.
+    OffLeakageSolver(const OffLeakageSolver&) = delete;
+    OffLeakageSolver& operator=(const OffLeakageSolver&) = delete;
+    OffLeakageSolver(OffLeakageSolver&&) = default;
+    OffLeakageSolver& operator=(OffLeakageSolver&&) = default;
 
     // Advances the planes over consecutive stretches (GL_EN low throughout).
     // The Va error bound carries over between calls until reset_bound(), as

@@ -408,6 +408,40 @@ TEST_CASE("Bad solver arguments are rejected")
     OffLeakageSolver sol({3, 3, 1e12, kC, {}, {}});
     LeakageInputs in{&s.slew, nullptr, 0.75, 0.0, 0.0, false};
     CHECK_THROWS_AS(sol.advance(planes_of(s), in, kStretches), std::invalid_argument);
+    // Bad values inside the optional planes, each named.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (const double bad : {0.0, -kC, nan, std::numeric_limits<double>::infinity()}) {
+        CAPTURE(bad);
+        cv::Mat_<double> c(3, 3, kC);
+        c(1, 2) = bad;
+        CHECK_THROWS_WITH(OffLeakageSolver({3, 3, 1e12, kC, c, {}}), Catch::Contains("C_a of the plane"));
+    }
+    for (const double bad : {-1e-12, nan, std::numeric_limits<double>::infinity()}) {
+        CAPTURE(bad);
+        SwitchConductances g = make_conductances(3, 3, 1e12, 0.0, 1);
+        g.down_s(1, 0) = bad;
+        CHECK_THROWS_WITH(OffLeakageSolver({3, 3, 1e12, kC, {}, g}), Catch::Contains("switch conductance"));
+    }
+}
+
+TEST_CASE("The solver owns its network planes: a caller's later write does not reach it")
+{
+    const int w = 5, h = 4;
+    OffLeakageNetwork net{w, h, 1e12, kC, make_c_a_plane(w, h, kC, 0.05, 3), make_conductances(w, h, 1e12, 0.3, 4)};
+    OffLeakageSolver kept(net);
+    OffLeakageSolver fresh(OffLeakageNetwork{
+        w, h, 1e12, kC, net.c_a_plane.clone(), {net.g_plane.right_s.clone(), net.g_plane.down_s.clone()}});
+    // Shallow copies: without the solver's own clone these writes would change `kept`.
+    net.c_a_plane.setTo(4.0 * kC);
+    net.g_plane.right_s.setTo(1e-9);
+    Scene a = make_scene(w, h, 5), b = make_scene(w, h, 5);
+    LeakageInputs ia{&a.slew, &a.vth, 0.75, 0.0, 0.0, false}, ib{&b.slew, &b.vth, 0.75, 0.0, 0.0, false};
+    const auto ra = kept.advance(planes_of(a), ia, kStretches);
+    const auto rb = fresh.advance(planes_of(b), ib, kStretches);
+    CHECK(max_abs_diff(a.va, b.va) == 0.0);
+    CHECK(max_abs_diff(a.q, b.q) == 0.0);
+    CHECK(ra.va_bound_v == rb.va_bound_v);
+    CHECK(ra.substeps == rb.substeps);
 }
 
 TEST_CASE("Off-leakage rows run in parallel: bit-identical planes and bounds for 1, 2 and 4 threads")
