@@ -76,6 +76,11 @@ public:
     // fixed by the approximation).  max_iterations per solve.
     MismatchedRcRedistributor(cv::Mat_<double> c_a_f, const SwitchConductances& g, double tolerance_v = 1e-9,
                               int max_iterations = 300);
+    // Not copyable: a copy would share its cv::Mat workspaces (shallow copies).
+    MismatchedRcRedistributor(const MismatchedRcRedistributor&) = delete;
+    MismatchedRcRedistributor& operator=(const MismatchedRcRedistributor&) = delete;
+    MismatchedRcRedistributor(MismatchedRcRedistributor&&) = default;
+    MismatchedRcRedistributor& operator=(MismatchedRcRedistributor&&) = default;
 
     // Same contract as RcRedistributor::apply (slew a_i in V/s, I_i = C_i·a_i).
     void apply(cv::Mat_<double>& va_v, const cv::Mat_<double>& slew_v_per_s, double gain, double duration_s);

@@ -55,6 +55,11 @@ public:
     // width×height Va nodes, every switch r_on_ohm, every node c_a_f.
     // Throws std::invalid_argument for sizes < 1 or non-positive R, C.
     RcRedistributor(int width, int height, double r_on_ohm, double c_a_f);
+    // Not copyable: a copy would share its cv::Mat workspaces (shallow copies).
+    RcRedistributor(const RcRedistributor&) = delete;
+    RcRedistributor& operator=(const RcRedistributor&) = delete;
+    RcRedistributor(RcRedistributor&&) = default;
+    RcRedistributor& operator=(RcRedistributor&&) = default;
 
     // Advances va_v (H×W, V) over one pulse of duration_s with every switch
     // closed; node i also discharges at gain·slew_v_per_s(i) (V/s; an empty

@@ -29,6 +29,11 @@ namespace sehdr::rc {
 class StepResidual {
 public:
     StepResidual(int width, int height, double r_on_ohm, double c_a_f);
+    // Not copyable: a copy would share its cv::Mat workspaces (shallow copies).
+    StepResidual(const StepResidual&) = delete;
+    StepResidual& operator=(const StepResidual&) = delete;
+    StepResidual(StepResidual&&) = default;
+    StepResidual& operator=(StepResidual&&) = default;
     // Spread after a pulse of t_s divided by the initial spread (1 V).
     double residual(double t_s);
     // Slowest-mode time constant of the 2-D grid: RC / (4 sin²(π/2N)), N = max(W,H).
