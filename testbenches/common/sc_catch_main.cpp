@@ -7,9 +7,12 @@
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
 
+#include "sc_test_support.hpp"
+
 #include <systemc>
 
 #include <cstdlib>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -50,5 +53,15 @@ int sc_main(int argc, char* argv[])
     sc_core::sc_set_time_resolution(1, sc_core::SC_PS);
     sc_core::sc_report_handler::set_handler(failing_report_handler);
     sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
-    return Catch::Session().run(argc, argv);
+    const int failed = Catch::Session().run(argc, argv);
+    // The tests' scratch files: gone after a pass, kept to inspect after a failure.
+    for (const auto& p : sehdr::testing::scratch_paths()) {
+        if (failed != 0) {
+            std::cerr << "test scratch kept: " << p.string() << "\n";
+            continue;
+        }
+        std::error_code ec;
+        std::filesystem::remove_all(p, ec);
+    }
+    return failed;
 }

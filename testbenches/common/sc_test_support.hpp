@@ -6,6 +6,7 @@
 
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 namespace sehdr::testing {
 
@@ -24,6 +25,20 @@ inline std::filesystem::path shared_dir()
     return {};
 }
 
+// What this process's tests wrote under the temp directory.  sc_catch_main.cpp
+// removes it when every test passed and keeps it, named, when one failed: a
+// suite run must not leave tens of MB behind each time.
+inline std::vector<std::filesystem::path>& scratch_paths()
+{
+    static std::vector<std::filesystem::path> paths;
+    return paths;
+}
+inline const std::filesystem::path& remove_on_success(const std::filesystem::path& p)
+{
+    scratch_paths().push_back(p);
+    return p;
+}
+
 // A fresh, empty scratch directory for one test.
 inline std::filesystem::path scratch_dir(const std::string& name)
 {
@@ -31,7 +46,7 @@ inline std::filesystem::path scratch_dir(const std::string& name)
     auto p = std::filesystem::temp_directory_path() / ("sehdr-test-" + name + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(p);
     std::filesystem::create_directories(p);
-    return p;
+    return remove_on_success(p);
 }
 
 }  // namespace sehdr::testing

@@ -3,6 +3,7 @@
 #include "app/full_config.hpp"
 #include "app/subprocess.hpp"
 #include "config/param_registry.hpp"
+#include "sc_test_support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -82,6 +83,7 @@ TEST_CASE("characterize with mismatch: PRNU and DSNU seen, emva1288 descriptor, 
 {
     auto c = small_config(10, true);
     const auto dir = std::filesystem::temp_directory_path() / ("sehdr_char_" + std::to_string(getpid()));
+    sehdr::testing::remove_on_success(dir);
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     const auto r = app::characterize(c, dir, true);

@@ -1,6 +1,7 @@
 #include "reliability_support.hpp"
 
 #include "app/subprocess.hpp"
+#include "sc_test_support.hpp"
 
 #include <fcntl.h>
 #include <fstream>
@@ -20,6 +21,7 @@ Run run_sehdr(const std::vector<std::string>& args, const std::vector<std::strin
     std::vector<std::string> argv{SEHDR_BINARY};
     argv.insert(argv.end(), args.begin(), args.end());
     const fs::path log = fs::temp_directory_path() / ("sehdr-rel-log-" + std::to_string(getpid()));
+    remove_on_success(log);
     app::SpawnOptions opt;
     opt.stdout_file = opt.stderr_file = log;
     opt.extra_env = extra_env;
@@ -65,7 +67,7 @@ fs::path fresh_dir(const std::string& name)
     fs::path p = fs::temp_directory_path() / ("sehdr-rel-" + name + "-" + std::to_string(getpid()));
     fs::remove_all(p);
     fs::create_directories(p);
-    return p;
+    return remove_on_success(p);
 }
 
 std::map<std::string, std::string> snapshot(const fs::path& dir)

@@ -3,6 +3,7 @@
 // minutes of ngspice on a loaded 2-core machine; they are skipped, saying so,
 // when ngspice is not installed.
 #include "cli_support.hpp"
+#include "sc_test_support.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -46,7 +47,7 @@ fs::path fresh_dir(const std::string& name)
     // Per process: several checkouts may run these cases on one machine at once.
     fs::path d = fs::temp_directory_path() / ("sehdr_spice_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(d);
-    return d;
+    return sehdr::testing::remove_on_success(d);
 }
 
 // The embedded default scenario (room with a bright window) on short frames:
@@ -369,6 +370,7 @@ TEST_CASE("spice: the .include hook runs the same comparison on a replaced cell"
     lib.replace(lib.find(from), from.size(), "Cpx vpx 0 {2 * cpx}");
     const fs::path cells =
         fs::temp_directory_path() / ("sehdr_spice_double_cpx_" + std::to_string(::getpid()) + ".lib");
+    sehdr::testing::remove_on_success(cells);
     sehdr::testing::write_text(cells, lib);
     r = run_cli("spice --window 176,24,4,4 --cells " + cells.string() + " --out " + mod.string() + " " + opts);
     INFO(r.output);

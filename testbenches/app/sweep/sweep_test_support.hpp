@@ -5,6 +5,7 @@
 
 #include "cli_support.hpp"
 #include "csv_reader.hpp"
+#include "sc_test_support.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -25,7 +26,7 @@ inline std::filesystem::path scratch(const std::string& name)
     auto d = std::filesystem::temp_directory_path() / ("sehdr-sweep-test-" + name + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
-    return d;
+    return remove_on_success(d);
 }
 
 inline std::string read_text(const std::filesystem::path& p)
