@@ -5,6 +5,7 @@
 #include "app/subprocess.hpp"
 #include "config/name_table.hpp"
 #include "config/sim_config.hpp"
+#include "kernels/adc_params.hpp"
 #include "kernels/interval_update.hpp"
 #include "noise/noise_config.hpp"
 #include "pixel/pixel_architecture.hpp"
@@ -24,6 +25,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <systemc>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <optional>
@@ -48,6 +50,28 @@ void write_image(const std::filesystem::path& p, const cv::Mat& m)
 
 // Shortest text that reads back to the same double.
 std::string csv_real(double v) { return fmt::format("{}", v); }
+
+// The per-pixel Vpx bound (V) of the last integration, summarised.  Its largest
+// value alone says little: a few buffers that graze their threshold count their
+// whole window.  |ΔVpx| < 1 LSB means the noise-free code is within 1 of the
+// exact network's (the ADC's quantiser and clamps are 1-Lipschitz).
+nlohmann::json vpx_bound_summary(const cv::Mat_<double>& bound_v, double lsb_v, std::int64_t pixels)
+{
+    std::vector<double> v;  // empty: no open stretch ran, no error
+    if (!bound_v.empty()) v.assign(bound_v.begin(), bound_v.end());
+    if (!v.empty()) pixels = std::int64_t(v.size());
+    std::sort(v.begin(), v.end());
+    // Nearest rank: the smallest value at or above which (1 − p) of the pixels lie.
+    auto pct = [&](double p) {
+        return v.empty() ? 0.0 : v[std::size_t(std::max(std::ceil(p * double(v.size())) - 1.0, 0.0))];
+    };
+    const auto below = v.empty() ? pixels : std::int64_t(std::lower_bound(v.begin(), v.end(), lsb_v) - v.begin());
+    return {{"max_vpx_bound_v", v.empty() ? 0.0 : v.back()},
+            {"vpx_bound_percentiles_v", {{"p50", pct(0.5)}, {"p90", pct(0.9)}, {"p99", pct(0.99)}}},
+            {"lsb_v", lsb_v},
+            {"pixels_below_1_lsb", below},
+            {"pixels", pixels}};
+}
 
 }  // namespace
 
@@ -144,6 +168,10 @@ void RunOutputs::analog_frame(const sc::AnalogFrame& a)
     cv::Mat_<double> tint = t + a.buffer_delay_s;
     tint.convertTo(f, CV_32F);
     write_image(dir_.path(stem + "_tint.exr"), f);
+    if (!a.vpx_bound_v.empty()) {
+        a.vpx_bound_v.convertTo(f, CV_32F);
+        write_image(dir_.path(stem + "_vpx_bound.exr"), f);
+    }
 }
 
 void RunOutputs::frame(const sc::TunedFrame& t, const cv::Mat& codes)
@@ -268,25 +296,23 @@ void RunOutputs::finish(const sehdr_system& top, const stimuli::StimulusSource& 
     if (const auto* os = top.chip.switches.model().open_stats()) {
         // switches.r_off finite (docs/models/switch_off_leakage.md): the solver's bounds of the last
         // integration; |ΔVpx| <= I_px * q_error / C_px per pixel (q_error of its node).
-        double vpx_bound = 0;
-        const auto& arch = top.chip.array.architecture();
-        if (!os->q_error_s.empty()) {
-            const cv::Mat_<double> qe = arch.to_pixels(os->q_error_s);
-            const cv::Mat_<double>& ip = top.chip.array.pixel_current();
-            if (qe.size == ip.size) cv::minMaxLoc(ip.mul(qe) / cfg_.core.pixel.c_px_f, nullptr, &vpx_bound);
-        }
+        const cv::Mat_<double>& vb = top.chip.array.vpx_bound();
+        const double lsb_v =
+            kernels::AdcParams{cfg_.core.adc.bits, cfg_.core.adc.v_dark_v, cfg_.core.adc.v_sat_v}.lsb_v();
         nlohmann::json last = nlohmann::json::object();
         last["substeps"] = os->substeps;
         last["va_bound_v"] = os->va_bound_v;
         last["max_q_error_s"] = os->max_q_error_s;
-        last["max_vpx_bound_v"] = vpx_bound;
+        last.update(vpx_bound_summary(vb, lsb_v, std::int64_t(cfg_.core.array.width) * cfg_.core.array.height));
         last["clipped_charge_c"] = os->clipped_charge_c;
         // The bounds are certified but can be vacuous on HDR scenes (first order where nodes reach
-        // the rail): say so next to them, and how to measure the actual error.
+        // the rail, the whole window where a buffer grazes its threshold): say so next to them,
+        // how many pixels they do certify, and how to measure the actual error.
         last["note"] = "va_bound_v, max_q_error_s and max_vpx_bound_v are certified worst-case bounds, "
                        "on HDR scenes often far above the actual error (they can exceed the pixel swing); "
-                       "to measure the actual error, rerun with a smaller switches.r_off_step and compare "
-                       "(docs/models/switch_off_leakage.md, section 3)";
+                       "pixels_below_1_lsb counts the pixels whose noise-free code they certify to within "
+                       "1 LSB of the exact network's; to measure the actual error, rerun with a smaller "
+                       "switches.r_off_step and compare (docs/models/switch_off_leakage.md, section 3)";
         nlohmann::json ol = nlohmann::json::object();
         ol["r_off_ohm"] = os->r_off_ohm;
         ol["temperature_k"] = cfg_.noise.noise.temperature_k;

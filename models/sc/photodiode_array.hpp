@@ -128,6 +128,11 @@ public:
     const cv::Mat_<double>& pixel_current() const { return i_pix_; }
     kernels::ArrayPlanes& planes_mut() { return planes_; }
     const cv::Mat_<double>& vpx() const { return vpx_; }
+    // Per pixel, the certified bound of |ΔVpx| (V) that the open-switch
+    // model's on-time bound gives, I_px·q_error/C_px: of the noise-free Vpx
+    // (shot noise is drawn on the model's q).  Empty when the open switches
+    // do not act (switches.r_off = inf).  Valid after finish().
+    const cv::Mat_<double>& vpx_bound() const { return vpx_bound_; }
     std::int64_t passes_run() const { return passes_; }
     const PlaneActivity& activity() const { return act_; }
     // Segments closed since the last pass, for probes that mirror the pass.
@@ -197,6 +202,7 @@ private:
     cv::Mat_<double> i_pix_;           // large photodiodes' effective current (A), pixel grid
     kernels::ArrayPlanes pixel_view_;  // pixel-grid view when the node grid differs
     cv::Mat_<double> vpx_;
+    cv::Mat_<double> vpx_bound_;  // see vpx_bound()
     std::vector<stimuli::GainSegment> gain_{{0.0, 1.0}};
     std::vector<kernels::Segment> pending_;
     double k_a_ = 0;          // 1/(m*C_a)

@@ -238,8 +238,8 @@ void sensor_chip::control()
         settle_ev_.cancel();
         ++frames_done_;
         if (on_analog_frame)
-            on_analog_frame(
-                AnalogFrame{frame_, vpx, array.pixel_planes(), derived_.electrical.buffer_delay_s, array.activity()});
+            on_analog_frame(AnalogFrame{frame_, vpx, array.pixel_planes(), derived_.electrical.buffer_delay_s,
+                                        array.activity(), array.vpx_bound()});
         adc.start_readout(vpx);
         for (std::size_t i = 0; i < probes_.size(); ++i) {
             // Integration has ended: both nodes are held until the next RST.

@@ -34,7 +34,8 @@ struct AnalogFrame {
     const cv::Mat_<double>& vpx_v;
     const kernels::ArrayPlanes& planes;  // pixel grid: q_s / tint_s (s), va_v when kept
     double buffer_delay_s;
-    const PlaneActivity& activity;  // what the frame did (energy model)
+    const PlaneActivity& activity;        // what the frame did (energy model)
+    const cv::Mat_<double>& vpx_bound_v;  // photodiode_array::vpx_bound(): empty with ideal open switches
 };
 
 class sensor_chip : public sc_core::sc_module {

@@ -2,9 +2,12 @@
 #include "cli_support.hpp"
 #include "sc_test_support.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <vector>
 
 using namespace sehdr::testing;
 namespace fs = std::filesystem;
@@ -59,6 +62,8 @@ TEST_CASE("run writes frames.csv, frame PNGs, summary.json, the VCD and analog E
         CHECK(hi <= 0.1 + 1e-6);  // never beyond T_max
         std::snprintf(name, sizeof name, "analog/frame_%04d_va.exr", f);
         CHECK(fs::exists(out / name));
+        std::snprintf(name, sizeof name, "analog/frame_%04d_vpx_bound.exr", f);
+        CHECK_FALSE(fs::exists(out / name));  // switches.r_off = inf: nothing to bound
     }
     const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
     CHECK(j["config"]["array"]["width"] == 40);
@@ -120,4 +125,75 @@ TEST_CASE("with noise and mismatch on: bit-identical outputs with 1 and 2 thread
         CHECK(slurp(dir / "t1" / f) == slurp(dir / "t2" / f));
     }
     CHECK(slurp(dir / "t1" / "frame_0001.png") != slurp(dir / "seed" / "frame_0001.png"));  // temporal noise is seeded
+}
+
+TEST_CASE("finite switches.r_off: the per-pixel Vpx bound covers a finer step's change, and summary.json summarises it",
+          "[cli][outputs]")
+{
+    // Both runs bound their distance to the exact network's Vpx, so |coarse - fine| <= b_coarse + b_fine
+    // per pixel (docs/models/switch_off_leakage.md, section 3).
+    setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 1);
+    const auto dir = scratch_dir("cli-vpx-bound");
+    write_text(dir / "c.yaml", cfg_text + "switches: {r_off: 1.0e+12}\n");
+    for (const int share : {1, 2}) {
+        CAPTURE(share);
+        const std::string tag = "s" + std::to_string(share);
+        for (const char* step : {"0.05", "0.0125"}) {
+            const auto r = run_cli(
+                "run --quiet --config " + (dir / "c.yaml").string() + " --set pixel.va_share=" + std::to_string(share) +
+                " --set switches.r_off_step=" + step + " --out " + (dir / (tag + "-" + step)).string());
+            INFO(r.output);
+            REQUIRE(r.exit_code == 0);
+        }
+        const auto coarse = dir / (tag + "-0.05"), fine = dir / (tag + "-0.0125");
+        int bounded = 0, changed = 0;
+        cv::Mat bound;
+        for (int f = 0; f < 3; ++f) {
+            auto plane = [&](const fs::path& out, const char* what) {
+                char name[64];
+                std::snprintf(name, sizeof name, "analog/frame_%04d_%s.exr", f, what);
+                cv::Mat m = cv::imread((out / name).string(), cv::IMREAD_UNCHANGED);
+                REQUIRE(m.type() == CV_32FC1);
+                REQUIRE(m.size() == cv::Size(40, 30));
+                m.convertTo(m, CV_64F);
+                return cv::Mat_<double>(m);
+            };
+            const auto va = plane(coarse, "vpx"), vb = plane(fine, "vpx");
+            const auto ba = plane(coarse, "vpx_bound"), bb = plane(fine, "vpx_bound");
+            for (int y = 0; y < 30; ++y)
+                for (int x = 0; x < 40; ++x) {
+                    CAPTURE(f, x, y, va(y, x), vb(y, x), ba(y, x), bb(y, x));
+                    CHECK(ba(y, x) >= 0.0);
+                    // 1e-6 V: the EXR planes are float32.
+                    CHECK(std::abs(va(y, x) - vb(y, x)) <= ba(y, x) + bb(y, x) + 1e-6);
+                    bounded += ba(y, x) > 0;
+                    changed += std::abs(va(y, x) - vb(y, x)) > 1e-6;
+                }
+            bound = ba;
+        }
+        // Not vacuous: the step changes some pixels, and the bound is not zero everywhere.
+        CHECK(changed > 0);
+        CHECK(bounded > 0);
+        // summary.json: the last frame's plane, summarised.
+        const auto j = nlohmann::json::parse(slurp(coarse / "summary.json"));
+        const auto& last = j.at("off_leakage").at("last_integration");
+        double hi = 0;
+        cv::minMaxLoc(bound, nullptr, &hi);
+        CHECK(last.at("max_vpx_bound_v").get<double>() == Approx(hi).epsilon(1e-6));
+        const double lsb = last.at("lsb_v").get<double>();
+        CHECK(lsb == Approx(1.5 / 255).epsilon(1e-12));
+        CHECK(last.at("pixels").get<int>() == 1200);
+        const int below = last.at("pixels_below_1_lsb").get<int>();
+        CHECK(below >= cv::countNonZero(bound < lsb * (1 - 1e-6)));
+        CHECK(below <= cv::countNonZero(bound < lsb * (1 + 1e-6)));
+        const auto& p = last.at("vpx_bound_percentiles_v");
+        CHECK(p.at("p50").get<double>() <= p.at("p90").get<double>());
+        CHECK(p.at("p90").get<double>() <= p.at("p99").get<double>());
+        CHECK(p.at("p99").get<double>() <= last.at("max_vpx_bound_v").get<double>());
+        // 1 % of 1200 pixels lie above p99: the 12th largest value.
+        std::vector<double> v(bound.begin<double>(), bound.end<double>());
+        std::sort(v.begin(), v.end());
+        CHECK(p.at("p99").get<double>() == Approx(v[1187]).epsilon(1e-6).margin(1e-12));
+        CHECK(p.at("p50").get<double>() == Approx(v[599]).epsilon(1e-6).margin(1e-12));
+    }
 }
