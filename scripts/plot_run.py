@@ -67,10 +67,37 @@ def read_codes(out, frame, bits):
     return codes, top
 
 
-def read_vcd(path):
-    """Full dotted name -> list of (t_ps, value) for the signals we plot."""
-    ids, scope, out = {}, [], {}
-    t = 0
+def read_vcd_windows(path, frames, t_max_ps):
+    """The probe signals over the integration windows of the given frames, in one streaming pass.
+
+    A frame's window starts at its RST falling edge (the k-th after t = 0 for frame k) and lasts
+    T_max. Returns (names of every signal in the header, {frame: (t0, t1, {name: (held, pts)})})
+    where held is the value before t0 (None if none) and pts the changes within [t0, t1] in file
+    order. Memory is bounded by the windows, not by the run's length; reading stops after the
+    last window.
+    """
+    ids, scope, names = {}, [], set()
+    last, out, open_w = {}, {}, []
+    wanted = set(frames)
+    n_starts = -1  # RST falling edges after t = 0 seen so far, minus one
+    t = 0  # values before the first timestamp (the initial dump) count at t = 0
+    block = []  # (name, value) changes at time t, in file order
+
+    def flush():
+        nonlocal n_starts
+        if t > 0 and any(n == "RST" and v == 0 for n, v in block):
+            n_starts += 1
+            if n_starts in wanted:
+                out[n_starts] = (t, t + t_max_ps, {}, dict(last))
+                open_w.append(out[n_starts])
+        for w in open_w:
+            if w[0] <= t <= w[1]:
+                for n, v in block:
+                    w[2].setdefault(n, []).append((t, v))
+        for n, v in block:
+            last[n] = v
+
+    done = False
     with open(path) as f:
         defs = True
         for line in f:
@@ -84,29 +111,40 @@ def read_vcd(path):
                     scope.pop()
                 elif w[0] == "$var":
                     ids[w[3]] = ".".join(scope[1:] + [w[4]])
+                    names.add(ids[w[3]])
                 elif w[0] == "$enddefinitions":
                     defs = False
                 continue
             c = line[0]
             if c == "#":
+                flush()
+                block = []
                 t = int(line[1:])
+                open_w = [x for x in open_w if t <= x[1]]
+                if not open_w and wanted and all(k in out for k in wanted):
+                    done = True
+                    break
             elif c in "rb":
                 val, ident = w[0][1:], w[1]
                 if ident in ids:
-                    out.setdefault(ids[ident], []).append((t, float(val) if c == "r" else int(val, 2)))
+                    block.append((ids[ident], float(val) if c == "r" else int(val, 2)))
             elif c in "01" and len(w) == 1:
                 ident = line[1:].strip()
                 if ident in ids:
-                    out.setdefault(ids[ident], []).append((t, int(c)))
-    return out
+                    block.append((ids[ident], int(c)))
+        if not done:
+            flush()
+    return names, {k: (t0, t1, {n: (held.get(n), pts.get(n, [])) for n in names})
+                   for k, (t0, t1, pts, held) in out.items()}
 
 
-def window(series, t0, t1):
-    """The changes within [t0, t1], held to t1 (a VCD records changes only)."""
-    pts = [(t, v) for t, v in series if t0 <= t <= t1]
-    before = [(t, v) for t, v in series if t < t0]
-    if before and not (pts and pts[0][0] == t0):
-        pts.insert(0, (t0, before[-1][1]))
+def window(win, name):
+    """A signal's changes within its frame window [t0, t1], held from before t0 and to t1."""
+    t0, t1, sig = win
+    held, pts = sig.get(name, (None, []))
+    pts = list(pts)
+    if held is not None and not (pts and pts[0][0] == t0):
+        pts.insert(0, (t0, held))
     if pts:
         pts.append((t1, pts[-1][1]))
     return pts
@@ -178,35 +216,35 @@ def summary_key(out, section, key, default):
 
 
 def plot_probes(out, rows, i_conv, vcd_name, plots):
-    sig = read_vcd(os.path.join(out, vcd_name))
-    starts = [t for t, v in sig.get("RST", []) if v == 0 and t > 0]
-    probes = sorted({k.split(".")[2] for k in sig if k.startswith("chip.probe.")},
-                    key=lambda n: {"dark": 0, "mid": 1, "bright": 2}.get(n, 3))
-    if not starts or not probes:
-        return False
     t_max = summary_t_max(out)
+    frames = [rows[i]["frame"] for i in (0, i_conv)]
+    names, wins = read_vcd_windows(os.path.join(out, vcd_name), frames, int(t_max * 1e12))
+    probes = sorted({k.split(".")[2] for k in names if k.startswith("chip.probe.")},
+                    key=lambda n: {"dark": 0, "mid": 1, "bright": 2}.get(n, 3))
+    if not wins or not probes:
+        return False
     v_mid = summary_key(out, "pixel", "v_mid", None)
     v_rst = summary_key(out, "pixel", "v_reset", 1.5)
     fig, ax = plt.subplots(2, 2, figsize=(12, 7), sharex=True)
     for col, i in enumerate([0, i_conv]):
         r = rows[i]
-        if r["frame"] >= len(starts):
+        if r["frame"] not in wins:
             continue
-        t0 = starts[r["frame"]]
-        t1 = t0 + int(t_max * 1e12)
+        win = wins[r["frame"]]
+        t0, t1 = win[0], win[1]
         for k, p in enumerate(probes):
             for row, name in enumerate(("va", "vpx")):
-                pts = window(sig.get("chip.probe.%s.%s" % (p, name), []), t0, t1)
+                pts = window(win, "chip.probe.%s.%s" % (p, name))
                 if pts:
                     ax[row][col].plot([(t - t0) * 1e-9 for t, _ in pts], [v for _, v in pts],
                                       color=PROBE_COLOURS.get(p, "C%d" % (k + 4)), label=p)
-        mv = window(sig.get("chip.mean_va", []), t0, t1)
+        mv = window(win, "chip.mean_va")
         if mv:
             ax[0][col].step([(t - t0) * 1e-9 for t, _ in mv], [v for _, v in mv], "k--", lw=0.8,
                             where="post", label="mean Va (held between pulses)")
         if v_mid is not None:
             ax[0][col].axhline(v_mid, color="0.3", ls=":", lw=1.0, label="Vmid (buffer threshold)")
-        gl = window(sig.get("GL_EN", []), t0, t1)
+        gl = window(win, "GL_EN")
         first = True
         for (ta, va), (tb, _) in zip(gl, gl[1:] + [(t1, 0)]):
             if va:
