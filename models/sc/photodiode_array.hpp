@@ -130,8 +130,9 @@ public:
     const cv::Mat_<double>& vpx() const { return vpx_; }
     // Per pixel, the certified bound of |ΔVpx| (V) that the open-switch
     // model's on-time bound gives, I_px·q_error/C_px: of the noise-free Vpx
-    // (shot noise is drawn on the model's q).  Empty when the open switches
-    // do not act (switches.r_off = inf).  Valid after finish().
+    // (shot noise is drawn on the model's q); 0 before any open stretch.
+    // Empty when the open switches do not act (switches.r_off = inf).  Valid
+    // after finish().
     const cv::Mat_<double>& vpx_bound() const { return vpx_bound_; }
     std::int64_t passes_run() const { return passes_; }
     const PlaneActivity& activity() const { return act_; }

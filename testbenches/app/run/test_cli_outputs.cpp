@@ -196,4 +196,18 @@ TEST_CASE("finite switches.r_off: the per-pixel Vpx bound covers a finer step's 
         CHECK(p.at("p99").get<double>() == Approx(v[1187]).epsilon(1e-6).margin(1e-12));
         CHECK(p.at("p50").get<double>() == Approx(v[599]).epsilon(1e-6).margin(1e-12));
     }
+    // Global adaptation (T_adj = 0): no open stretch, nothing leaks; the plane is there, all 0.
+    const auto r = run_cli("run --quiet --config " + (dir / "c.yaml").string() + " --set sequencer.t_adj=0 --out " +
+                           (dir / "global").string());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const cv::Mat b =
+        cv::imread((dir / "global" / "analog" / "frame_0000_vpx_bound.exr").string(), cv::IMREAD_UNCHANGED);
+    REQUIRE(b.type() == CV_32FC1);
+    CHECK(cv::countNonZero(b) == 0);
+    const auto j = nlohmann::json::parse(slurp(dir / "global" / "summary.json"));
+    const auto& last = j.at("off_leakage").at("last_integration");
+    CHECK(last.at("substeps").get<int>() == 0);
+    CHECK(last.at("max_vpx_bound_v").get<double>() == 0.0);
+    CHECK(last.at("pixels_below_1_lsb").get<int>() == 1200);
 }
