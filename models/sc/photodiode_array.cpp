@@ -529,12 +529,11 @@ const cv::Mat_<double>& photodiode_array::finish(double t_end_s)
                          gain_.front().gain * params.electrical.buffer_delay_s, vpx_);
     vpx_bound_.release();
     if (open_model_acts()) {
-        // No open stretch yet (a global frame first): nothing leaked, the bound is 0.
-        vpx_bound_ = cv::Mat_<double>(i_pix_.size(), 0.0);
-        if (const auto* os = open_model_->open_stats(); os && !os->q_error_s.empty()) {
-            const cv::Mat_<double> qe = arch_->to_pixels(os->q_error_s);
-            if (qe.size == i_pix_.size) vpx_bound_ = i_pix_.mul(qe) / params.electrical.c_px_f;
-        }
+        const auto* os = open_model_->open_stats();
+        if (os && !os->q_error_s.empty())
+            vpx_bound_ = i_pix_.mul(arch_->to_pixels(os->q_error_s)) / params.electrical.c_px_f;
+        else
+            vpx_bound_ = cv::Mat_<double>(i_pix_.size(), 0.0);  // no open stretch yet: nothing leaked
     }
     if (noisy) {
         if (!effects_.vpx_reset_noise_v.empty()) vpx_ += effects_.vpx_reset_noise_v;
