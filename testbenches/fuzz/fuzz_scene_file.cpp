@@ -17,6 +17,10 @@ namespace {
 const std::string& scratch()
 {
     static const std::string p = "/tmp/sehdr-fuzz-scene-" + std::to_string(::getpid());
+    // Registered after p is built, so it runs before p is destroyed: no file is
+    // left behind by a run that ends normally (a crash keeps it, next to the artifact).
+    static const int cleanup = std::atexit([] { std::remove(scratch().c_str()); });
+    (void)cleanup;
     return p;
 }
 // OpenEXR on, as sehdr does; OpenCV's own pixel limit lower than sehdr's (2^25), so

@@ -16,6 +16,10 @@ namespace {
 const std::string& scratch()
 {
     static const std::string p = "/tmp/sehdr-fuzz-header-" + std::to_string(::getpid());
+    // Registered after p is built, so it runs before p is destroyed: no file is
+    // left behind by a run that ends normally (a crash keeps it, next to the artifact).
+    static const int cleanup = std::atexit([] { std::remove(scratch().c_str()); });
+    (void)cleanup;
     return p;
 }
 }  // namespace
