@@ -190,7 +190,7 @@ TEST_CASE("finite switches.r_off: the per-pixel Vpx bound covers a finer step's 
         CHECK(p.at("p50").get<double>() <= p.at("p90").get<double>());
         CHECK(p.at("p90").get<double>() <= p.at("p99").get<double>());
         CHECK(p.at("p99").get<double>() <= last.at("max_vpx_bound_v").get<double>());
-        // 1 % of 1200 pixels lie above p99: the 12th largest value.
+        // Nearest rank: 1188 of 1200 values (99 %) at or below p99, 12 above it: the 13th largest.
         std::vector<double> v(bound.begin<double>(), bound.end<double>());
         std::sort(v.begin(), v.end());
         CHECK(p.at("p99").get<double>() == Approx(v[1187]).epsilon(1e-6).margin(1e-12));
